@@ -571,6 +571,8 @@ impl DynamicsCase {
             k_pz: 0.0,
             c_pz: 0.0,
             stagger: 0.0,
+            k_table_right: Vec::new(),
+            impact_right: None,
         })
     }
 }
@@ -649,6 +651,8 @@ pub fn lumped_params(l: &LumpedRaw) -> Result<Params12> {
         k_pz: 0.0,
         c_pz: 0.0,
         stagger: 0.0,
+        k_table_right: Vec::new(),
+        impact_right: None,
     })
 }
 

@@ -68,6 +68,13 @@ pub struct Params12 {
     pub c_pz: f64,
     /// Phase offset of the right half's excitation, in mesh periods.
     pub stagger: f64,
+    /// The right half's own stiffness table (phase j/n of the right half's
+    /// phase, i.e. after `stagger`); empty: the right half uses `k_table`.
+    /// A table computed by the LTCA with the halves' stagger already in it is
+    /// given here with `stagger = 0`.
+    pub k_table_right: Vec<f64>,
+    /// The right half's own impact pulse; `None`: the right half uses `impact`.
+    pub impact_right: Option<ImpactPulse>,
 }
 
 impl Params12 {
@@ -128,7 +135,26 @@ impl Params12 {
                 ));
             }
         }
+        for (i, v) in self.k_table_right.iter().enumerate() {
+            if !(v.is_finite() && *v >= 0.0) {
+                return Err(Error::input(
+                    format!("{}[{i}]", k("k_table_right")),
+                    v,
+                    "must be a finite stiffness >= 0 (N/m)",
+                ));
+            }
+        }
+        if self.k_table_right.len() == 1 {
+            return Err(Error::input(
+                k("k_table_right"),
+                "<1 value>",
+                "needs at least 2 samples, or none (the right half then uses k_table)",
+            ));
+        }
         self.impact.validate(section)?;
+        if let Some(imp) = &self.impact_right {
+            imp.validate(section)?;
+        }
         Ok(())
     }
 
@@ -153,6 +179,12 @@ pub struct Model12 {
     inv_ig: f64,
     table: PhaseTable,
     pulse: Pulse,
+    /// The right half's table and pulse (copies of the left's unless given).
+    table_right: PhaseTable,
+    pulse_right: Pulse,
+    /// Whether the right half's excitation differs from the left's at the same
+    /// phase (own table or pulse, or a stagger).
+    halves_differ: bool,
     /// Counts right-hand-side calls (the integrators' own count is separate).
     pub rhs_calls: u64,
 }
@@ -162,7 +194,19 @@ impl Model12 {
     pub fn new(params: Params12) -> Result<Self> {
         params.validate("lumped")?;
         let table = PhaseTable::new(&params.k_table, "lumped.k_table")?;
+        let table_right = if params.k_table_right.is_empty() {
+            table.clone()
+        } else {
+            PhaseTable::new(&params.k_table_right, "lumped.k_table_right")?
+        };
+        let pulse_right = Pulse::new(params.impact_right.as_ref().unwrap_or(&params.impact));
+        let halves_differ = params.stagger != 0.0
+            || !params.k_table_right.is_empty()
+            || params.impact_right.is_some();
         Ok(Model12 {
+            table_right,
+            pulse_right,
+            halves_differ,
             cb: params.beta_1_rad.cos(),
             sb: params.beta_1_rad.sin(),
             sb_delta: params.beta_1_rad.sin(),
@@ -192,11 +236,16 @@ impl Model12 {
         let fr = phase_fraction(t, self.inv_tm, 0.0);
         let km1 = self.table.at_fraction(fr);
         let fs1 = self.pulse.at(fr);
-        if self.params.stagger == 0.0 {
+        if !self.halves_differ {
             (km1, fs1, km1, fs1)
         } else {
             let fr2 = phase_fraction(t, self.inv_tm, self.params.stagger);
-            (km1, fs1, self.table.at_fraction(fr2), self.pulse.at(fr2))
+            (
+                km1,
+                fs1,
+                self.table_right.at_fraction(fr2),
+                self.pulse_right.at(fr2),
+            )
         }
     }
 

@@ -178,6 +178,39 @@ fn symmetric_halves_keep_y_theta_equal_and_z_antisymmetric() {
 }
 
 #[test]
+fn right_half_table_equal_to_the_left_changes_nothing_and_a_shifted_one_equals_stagger() {
+    let dim = 24;
+    let base = bench_params();
+    let run = |p: Params12| {
+        let mut m = Model12::new(p).unwrap();
+        let (rec, _) = run_record(&mut m, &rk4(0, 5)).unwrap();
+        rec.poincare_states[rec.poincare_states.len() - dim..].to_vec()
+    };
+    let plain = run(base.clone());
+    let mut same = base.clone();
+    same.k_table_right = base.k_table.clone();
+    same.impact_right = Some(base.impact.clone());
+    // Same table through the other path: the same arithmetic, bit for bit.
+    assert_eq!(plain, run(same));
+    // A right table rotated by half the samples is a stagger of exactly 0.5 when
+    // the table has an even length (the lookup interpolates the same samples);
+    // the impact pulse is staggered alike by giving none (so it stays unstaggered
+    // in one run) — compare with the pulse removed.
+    let n = base.k_table.len();
+    assert_eq!(n % 2, 0, "bench table length is even");
+    let mut rot = base.clone();
+    rot.impact = ImpactPulse::None;
+    let mut staggered = rot.clone();
+    staggered.stagger = 0.5;
+    rot.k_table_right = (0..n).map(|j| base.k_table[(j + n / 2) % n]).collect();
+    let (a, b) = (run(rot), run(staggered));
+    for (x, y) in a.iter().zip(&b) {
+        // Phase arithmetic differs by one rounding in the fraction: tiny.
+        assert!((x - y).abs() <= 1e-9 * x.abs().max(1e-12), "{x} vs {y}");
+    }
+}
+
+#[test]
 fn six_dof_equals_twelve_dof_without_axial_coupling() {
     let p = bench_params();
     let s = rk4(20, 20);
