@@ -44,6 +44,8 @@ pub struct RunRaw {
     pub samples_per_period: Option<f64>,
     /// Relative tolerance for the cycle-to-cycle repeat of the Poincaré points.
     pub steady_state_tolerance: Option<f64>,
+    /// Land integration steps on the backlash and impact-pulse switching instants.
+    pub locate_switching: Option<bool>,
 }
 
 /// `[lumped]`: the params.json `model` object.
@@ -294,6 +296,7 @@ pub fn read(text: &str, file: &str) -> Result<DynamicsCase> {
         keep_cycles: count("run.keep_cycles", r.keep_cycles, 200, 1, 10_000_000)?,
         samples_per_period,
         method,
+        locate_switching: r.locate_switching.unwrap_or(false),
     };
     run.validate()?;
     let steady_state_tolerance = check(

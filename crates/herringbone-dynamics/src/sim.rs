@@ -101,6 +101,10 @@ pub struct RunSettings {
     pub samples_per_period: u32,
     /// The integrator.
     pub method: Method,
+    /// Land steps on the switching instants (backlash boundaries |Δ| = b and the
+    /// impact pulse's start and end) instead of stepping across them
+    /// (`run.locate_switching`, default false).
+    pub locate_switching: bool,
 }
 
 impl Default for RunSettings {
@@ -111,6 +115,7 @@ impl Default for RunSettings {
             discard_cycles: 100,
             keep_cycles: 200,
             samples_per_period: 100,
+            locate_switching: false,
             method: Method::Dp54 {
                 rtol: 1e-6,
                 atol: Atol::Scale(1e-12),

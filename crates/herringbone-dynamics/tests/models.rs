@@ -21,6 +21,7 @@ fn rk4(discard: u32, keep: u32) -> RunSettings {
         discard_cycles: discard,
         keep_cycles: keep,
         samples_per_period: 100,
+        locate_switching: false,
         method: Method::Rk4 {
             steps_per_period: 200,
         },
@@ -127,6 +128,7 @@ fn torsional_harmonic_response_matches_closed_form() {
             discard_cycles: 200,
             keep_cycles: 50,
             samples_per_period: 100,
+            locate_switching: false,
             method: Method::Rk4 {
                 steps_per_period: 400,
             },
