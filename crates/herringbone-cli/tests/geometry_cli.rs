@@ -1,7 +1,8 @@
 //! `herringbone geometry`: JSON keys, text, --out files, warnings, and every
 //! validation error (exit status 2, the key named on stderr).
 
-use std::process::Command;
+mod common;
+use common::run;
 
 const BASE: &str = "\
 [pair]
@@ -99,10 +100,7 @@ struct Run {
 }
 
 fn run_args(args: &[&str]) -> Run {
-    let o = Command::new(env!("CARGO_BIN_EXE_herringbone"))
-        .args(args)
-        .output()
-        .unwrap();
+    let o = run(args);
     Run {
         code: o.status.code().unwrap_or(-1),
         stdout: String::from_utf8_lossy(&o.stdout).into_owned(),

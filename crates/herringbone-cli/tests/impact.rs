@@ -1,19 +1,11 @@
 //! `herringbone impact`: interface keys, the study's files, and input errors.
 
-use std::process::Command;
+mod common;
+use common::{assert_input_error, bin, json_of, write_case};
+use std::ffi::OsStr;
 
 const BASE: &str = include_str!("../../../examples/paper000_marine_17x44.toml");
 const STUDY: &str = include_str!("../../../examples/paper000_contact_ratio_study.toml");
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_herringbone"))
-}
-
-fn write_case(dir: &tempfile::TempDir, name: &str, text: &str) -> std::path::PathBuf {
-    let p = dir.path().join(name);
-    std::fs::write(&p, text).unwrap();
-    p
-}
 
 const KEYS: [&str; 8] = [
     "impact_force_n",
@@ -26,19 +18,9 @@ const KEYS: [&str; 8] = [
     "compliance_other_pairs_m_per_n",
 ];
 
-fn json_of(args: &[&std::ffi::OsStr]) -> serde_json::Value {
-    let out = bin().args(args).output().unwrap();
-    assert!(
-        out.status.success(),
-        "stderr: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("stdout must be exactly one JSON object")
-}
-
 #[test]
 fn json_has_the_interface_keys_and_physical_values() {
-    let v = json_of(&["impact".as_ref(), "--json".as_ref()]);
+    let v = json_of(["impact", "--json"]);
     for k in KEYS {
         let x = v[k]
             .as_f64()
@@ -57,7 +39,7 @@ fn json_has_the_interface_keys_and_physical_values() {
 
 #[test]
 fn compliance_definition_is_reported_and_selects_the_reading() {
-    let v = json_of(&["impact".as_ref(), "--json".as_ref()]);
+    let v = json_of(["impact", "--json"]);
     assert_eq!(v["compliance_definition"], "impact_mean");
     let l = &v["halves"]["left"];
     let w = l["impact_window_width_fraction"].as_f64().unwrap();
@@ -70,11 +52,11 @@ fn compliance_definition_is_reported_and_selects_the_reading() {
     assert!(l["impact_window_iterations"].as_f64().unwrap() >= 1.0);
     let dir = tempfile::tempdir().unwrap();
     let p = write_case(
-        &dir,
+        dir.path(),
         "first.toml",
         &format!("{BASE}\n[impact]\ncompliance_definition = \"first_loaded\"\n"),
     );
-    let f = json_of(&["impact".as_ref(), p.as_os_str(), "--json".as_ref()]);
+    let f = json_of([OsStr::new("impact"), p.as_os_str(), OsStr::new("--json")]);
     assert_eq!(f["compliance_definition"], "first_loaded");
     assert!(f["halves"]["left"]["impact_window_width_fraction"].is_null());
     // The first loaded position's L_s is a corner slice's: far smaller than the mean
@@ -91,8 +73,8 @@ fn given_mesh_in_state_is_used_and_energy_balances() {
     let text = format!(
         "{BASE}\n[impact]\nmesh_in_deflection_um = 2.0\ncompliance_impacting_pair_m_per_n = 1.0e-8\ncompliance_other_pairs_m_per_n = 1.0e-9\n"
     );
-    let p = write_case(&dir, "c.toml", &text);
-    let v = json_of(&["impact".as_ref(), p.as_os_str(), "--json".as_ref()]);
+    let p = write_case(dir.path(), "c.toml", &text);
+    let v = json_of([OsStr::new("impact"), p.as_os_str(), OsStr::new("--json")]);
     assert_eq!(v["mesh_in_deflection_um"].as_f64().unwrap(), 2.0);
     assert_eq!(
         v["compliance_impacting_pair_m_per_n"].as_f64().unwrap(),
@@ -109,13 +91,13 @@ fn given_mesh_in_state_is_used_and_energy_balances() {
 #[test]
 fn study_writes_table_plot_and_summary() {
     let dir = tempfile::tempdir().unwrap();
-    let p = write_case(&dir, "study.toml", STUDY);
+    let p = write_case(dir.path(), "study.toml", STUDY);
     let out = dir.path().join("out");
     let v = json_of(&[
-        "impact".as_ref(),
+        OsStr::new("impact"),
         p.as_os_str(),
-        "--json".as_ref(),
-        "--out".as_ref(),
+        OsStr::new("--json"),
+        OsStr::new("--out"),
         out.as_os_str(),
     ]);
     let rows = v["study"].as_array().expect("study rows");
@@ -156,20 +138,16 @@ fn study_writes_table_plot_and_summary() {
 
 fn expect_input_error(extra: &str, key: &str) {
     let dir = tempfile::tempdir().unwrap();
-    let p = write_case(&dir, "bad.toml", &format!("{BASE}\n[impact]\n{extra}\n"));
+    let p = write_case(
+        dir.path(),
+        "bad.toml",
+        &format!("{BASE}\n[impact]\n{extra}\n"),
+    );
     let out = bin()
-        .args(["impact".as_ref(), p.as_os_str(), "--json".as_ref()])
+        .args([OsStr::new("impact"), p.as_os_str(), OsStr::new("--json")])
         .output()
         .unwrap();
-    assert_eq!(
-        out.status.code(),
-        Some(2),
-        "{extra}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains(key), "{extra}: stderr must name {key}: {err}");
-    assert!(out.stdout.is_empty());
+    assert_input_error(&out, key, extra);
 }
 
 #[test]

@@ -1,6 +1,7 @@
 //! `herringbone modal` on lumped cases.
 
-use std::process::Command;
+mod common;
+use common::json_of;
 
 #[test]
 fn modal_json_has_interface_keys_and_bench_frequencies() {
@@ -11,22 +12,13 @@ fn modal_json_has_interface_keys_and_bench_frequencies() {
         include_str!("../../../examples/bench_12dof_lumped.toml"),
     )
     .unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_herringbone"))
-        .args([
-            "modal",
-            case.to_str().unwrap(),
-            "--json",
-            "--out",
-            dir.path().join("o").to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = json_of([
+        "modal",
+        case.to_str().unwrap(),
+        "--json",
+        "--out",
+        dir.path().join("o").to_str().unwrap(),
+    ]);
     let f = v["natural_frequencies_hz"].as_array().unwrap();
     assert_eq!(f.len(), 12);
     // README note 6: lowest mode 53 Hz (torsional supports), top 3696 Hz.
@@ -40,15 +32,6 @@ fn modal_json_has_interface_keys_and_bench_frequencies() {
 
 #[test]
 fn modal_of_builtin_example() {
-    let out = Command::new(env!("CARGO_BIN_EXE_herringbone"))
-        .args(["modal", "--json"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = json_of(["modal", "--json"]);
     assert_eq!(v["natural_frequencies_hz"].as_array().unwrap().len(), 12);
 }

@@ -1,12 +1,9 @@
 //! `herringbone stiffness`: the interface keys, output files and input errors.
 
-use std::process::Command;
+mod common;
+use common::{assert_input_error, bin};
 
 const CASE: &str = include_str!("../../../examples/paper001_stiffness_hub.toml");
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_herringbone"))
-}
 
 fn write_case(dir: &std::path::Path, stiffness: &str) -> std::path::PathBuf {
     let mut t = CASE.to_string();
@@ -117,10 +114,7 @@ fn fails_naming(stiffness: &str, extra: &[&str], key: &str) {
         .args(extra)
         .output()
         .unwrap();
-    assert_eq!(o.status.code(), Some(2), "{stiffness} {extra:?}");
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains(key), "stderr should name {key}: {err}");
-    assert!(o.stdout.is_empty());
+    assert_input_error(&o, key, &format!("{stiffness} {extra:?}"));
 }
 
 #[test]

@@ -1,19 +1,14 @@
 //! `herringbone sweep` from the command line: parallel points, atomic per-point
 //! files, resume, table and plots.
 
-use std::process::Command;
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_herringbone"))
-}
+mod common;
+use common::{bin, write_case};
 
 fn short_bench(dir: &std::path::Path) -> std::path::PathBuf {
     let text = include_str!("../../../examples/bench_12dof_lumped.toml")
         .replace("discard_cycles = 100", "discard_cycles = 10")
         .replace("keep_cycles = 200", "keep_cycles = 10");
-    let p = dir.join("bench.toml");
-    std::fs::write(&p, text).unwrap();
-    p
+    write_case(dir, "bench.toml", &text)
 }
 
 #[test]
