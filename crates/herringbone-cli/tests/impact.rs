@@ -93,7 +93,7 @@ fn study_writes_table_plot_and_summary() {
     let dir = tempfile::tempdir().unwrap();
     let p = write_case(dir.path(), "study.toml", STUDY);
     let out = dir.path().join("out");
-    let v = json_of(&[
+    let v = json_of([
         OsStr::new("impact"),
         p.as_os_str(),
         OsStr::new("--json"),
