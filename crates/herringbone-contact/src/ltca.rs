@@ -47,11 +47,11 @@
 //! approach, δ the loaded TE (normal) and δ₀ = min e the unloaded TE.
 
 use crate::compliance::{ComplianceTable, ContactElastic, ContactLaw, ToothElastic};
-use crate::profile::{RackGenerated, ToothSection};
+use crate::profile::ToothSection;
 use crate::settings::{FaceCoupling, HalfMisalignment, StiffnessSettings};
 use crate::solver::Workspace;
 use herringbone_core::{Error, Result};
-use herringbone_geometry::{Gear, GearPair};
+use herringbone_geometry::GearPair;
 use std::f64::consts::PI;
 
 const TABLE_POINTS: usize = 257;
@@ -84,21 +84,6 @@ pub struct HalfModel {
     pub parts_mid: [crate::compliance::SliceCompliance; 2],
     /// Sainsot's h_f = r_f / r_int used for [pinion, gear].
     pub body_ratio: [f64; 2],
-}
-
-fn section_of(g: &Gear, name: &'static str) -> Result<ToothSection> {
-    ToothSection::rack_generated(&RackGenerated {
-        teeth: g.teeth as f64,
-        transverse_module: g.normal_module / g.helix_angle.cos(),
-        transverse_pressure_angle: g.transverse_pressure_angle,
-        normal_pressure_angle: g.normal_pressure_angle,
-        normal_module: g.normal_module,
-        profile_shift: g.profile_shift,
-        rack_addendum: g.dedendum_coefficient * g.normal_module,
-        rack_tip_radius: g.root_radius_coefficient * g.normal_module,
-        tip_radius: g.tip_radius,
-        section: name,
-    })
 }
 
 /// Wrap an angle into (−π, π].
@@ -134,7 +119,7 @@ impl HalfModel {
         let mut coupling_length = [0.0; 2];
         for k in 0..2 {
             let gr = gears[k];
-            let sec = section_of(gr, names[k])?;
+            let sec = ToothSection::from_gear(gr, names[k])?;
             let r_int = match st.rim_thickness[k] {
                 Some(sr) => {
                     let r = sec.root_radius - sr;

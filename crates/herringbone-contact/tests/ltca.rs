@@ -1,7 +1,7 @@
 //! LTCA invariants, limits and paper 001's trends.
 
 use herringbone_contact::compliance::{SectionIntegrals, ToothElastic};
-use herringbone_contact::profile::{RackGenerated, ToothSection};
+use herringbone_contact::profile::ToothSection;
 use herringbone_contact::{MeshCycle, StiffnessSettings};
 use herringbone_geometry::GearPair;
 
@@ -112,19 +112,7 @@ fn spur_limit_equals_the_two_dimensional_potential_energy_stiffness() {
     let p = pair.transverse_base_pitch();
     let mut sections = Vec::new();
     for (g, name) in [(&pair.pinion, "pinion"), (&pair.gear, "gear")] {
-        let sec = ToothSection::rack_generated(&RackGenerated {
-            teeth: g.teeth as f64,
-            transverse_module: g.normal_module,
-            transverse_pressure_angle: g.transverse_pressure_angle,
-            normal_pressure_angle: g.normal_pressure_angle,
-            normal_module: g.normal_module,
-            profile_shift: g.profile_shift,
-            rack_addendum: g.dedendum_coefficient * g.normal_module,
-            rack_tip_radius: g.root_radius_coefficient * g.normal_module,
-            tip_radius: g.tip_radius,
-            section: name,
-        })
-        .unwrap();
+        let sec = ToothSection::from_gear(g, name).unwrap();
         let el = ToothElastic {
             youngs_modulus: g.material.youngs_modulus,
             poisson_ratio: g.material.poisson_ratio,
