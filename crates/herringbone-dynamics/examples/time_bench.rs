@@ -1,7 +1,9 @@
 //! Times the 12-DOF bench case like c_12dof.c does and prints one JSON line per
 //! variant in the same format (min and median over in-process repeats).
 //!
-//! `cargo run --release -p herringbone-dynamics --example time_bench -- [repeats]`
+//! `cargo run --release -p herringbone-dynamics --example time_bench -- [repeats] [variant]`
+//! (`variant`: `rust_rk4` or `rust_dp54`; default both — one variant alone is what
+//! `valgrind --tool=callgrind` is run on to count instructions per solve).
 
 use herringbone_dynamics::case;
 use herringbone_dynamics::sim::{run_rms, Atol, Method, RunSettings};
@@ -16,6 +18,7 @@ fn main() {
         .and_then(|s| s.parse().ok())
         .unwrap_or(30)
         .max(1);
+    let only = std::env::args().nth(2);
     let p = case::read(CASE, "bench_12dof_lumped.toml")
         .and_then(|c| c.params12(None, &Default::default()))
         .expect("bench case");
@@ -35,6 +38,9 @@ fn main() {
             },
         ),
     ] {
+        if only.as_deref().is_some_and(|o| o != name) {
+            continue;
+        }
         let s = RunSettings {
             method,
             ..RunSettings::default()

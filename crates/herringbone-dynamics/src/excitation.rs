@@ -19,6 +19,10 @@ use herringbone_core::{check, Error, Result};
 pub struct PhaseTable {
     n: usize,
     values: Vec<f64>,
+    /// n as f64 and n − 1 as i32, so the hot-loop read needs no integer
+    /// conversion of n and only the cheap f64 → i32 one of the position.
+    nf: f64,
+    last: i32,
 }
 
 impl PhaseTable {
@@ -42,9 +46,18 @@ impl PhaseTable {
         }
         let mut values = samples.to_vec();
         values.push(samples[0]);
+        if samples.len() > i32::MAX as usize {
+            return Err(Error::input(
+                key,
+                format!("<{} values>", samples.len()),
+                "at most 2^31 - 1 samples",
+            ));
+        }
         Ok(PhaseTable {
             n: samples.len(),
             values,
+            nf: samples.len() as f64,
+            last: samples.len() as i32 - 1,
         })
     }
 
@@ -81,16 +94,13 @@ impl PhaseTable {
     /// `tab[i] + w (tab[i+1] − tab[i])`.
     #[inline(always)]
     pub fn at_fraction(&self, fr: f64) -> f64 {
-        let xt = fr * self.n as f64;
-        let mut i = xt as usize;
-        if i >= self.n {
-            i = self.n - 1;
-        }
+        let xt = fr * self.nf;
+        // C's `(int) xt` (truncation; `as` saturates, NaN → 0) clamped to the
+        // last interval.
+        let i = (xt as i32).clamp(0, self.last);
         let w = xt - i as f64;
-        // SAFETY-free indexing: i + 1 <= n < values.len().
-        let a = self.values[i];
-        let b = self.values[i + 1];
-        a + w * (b - a)
+        let ab = &self.values[i as usize..i as usize + 2];
+        ab[0] + w * (ab[1] - ab[0])
     }
 
     /// Multiply every sample by `s`.
@@ -98,6 +108,8 @@ impl PhaseTable {
         PhaseTable {
             n: self.n,
             values: self.values.iter().map(|v| v * s).collect(),
+            nf: self.nf,
+            last: self.last,
         }
     }
 }
@@ -339,33 +351,52 @@ impl ImpactPulse {
     }
 }
 
-/// The hot-loop form of [`ImpactPulse`]: precomputed constants.
+/// The hot-loop form of [`ImpactPulse`]: precomputed constants, laid out so
+/// that the common case (outside the pulse, φ ≥ w) is a single comparison.
 #[derive(Debug, Clone)]
-pub(crate) enum Pulse {
+pub(crate) struct Pulse {
+    /// Pulse width as a fraction of the period (0 for no pulse: φ < 0 never holds).
+    wfrac: f64,
+    kind: PulseKind,
+    /// Half-sine: peak and π/w.
+    peak: f64,
+    pi_over_w: f64,
+    /// Table: samples with the end value appended, and samples per unit phase.
+    f: Vec<f64>,
+    scale: f64,
+    /// Largest interval index of the table (len − 2), as i32.
+    last: i32,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum PulseKind {
     None,
-    HalfSine {
-        peak: f64,
-        wfrac: f64,
-        pi_over_w: f64,
-    },
-    Table {
-        f: Vec<f64>,
-        wfrac: f64,
-        scale: f64,
-    },
+    HalfSine,
+    Table,
 }
 
 impl Pulse {
     pub(crate) fn new(p: &ImpactPulse) -> Self {
+        let none = Pulse {
+            wfrac: 0.0,
+            kind: PulseKind::None,
+            peak: 0.0,
+            pi_over_w: 0.0,
+            f: Vec::new(),
+            scale: 0.0,
+            last: 0,
+        };
         match p {
-            ImpactPulse::None => Pulse::None,
+            ImpactPulse::None => none,
             ImpactPulse::HalfSine {
                 peak_n,
                 width_fraction,
-            } => Pulse::HalfSine {
-                peak: *peak_n,
+            } => Pulse {
                 wfrac: *width_fraction,
+                kind: PulseKind::HalfSine,
+                peak: *peak_n,
                 pi_over_w: std::f64::consts::PI / width_fraction,
+                ..none
             },
             ImpactPulse::Table {
                 force_n,
@@ -378,40 +409,41 @@ impl Pulse {
                 } else {
                     0.0
                 });
-                Pulse::Table {
-                    scale: force_n.len() as f64 / width_fraction,
-                    f,
+                Pulse {
                     wfrac: *width_fraction,
+                    kind: PulseKind::Table,
+                    scale: force_n.len() as f64 / width_fraction,
+                    last: (f.len() - 2).min(i32::MAX as usize) as i32,
+                    f,
+                    ..none
                 }
             }
         }
     }
 
+    /// Start and end of the pulse as phase fractions (`None` without a pulse):
+    /// the instants where F_s has a kink or a jump.
+    #[allow(dead_code)]
+    pub(crate) fn window(&self) -> Option<(f64, f64)> {
+        (self.kind != PulseKind::None).then_some((0.0, self.wfrac))
+    }
+
     #[inline(always)]
     pub(crate) fn at(&self, fr: f64) -> f64 {
-        match self {
-            Pulse::HalfSine {
-                peak,
-                wfrac,
-                pi_over_w,
-            } => {
-                if fr < *wfrac {
-                    peak * (pi_over_w * fr).sin()
-                } else {
-                    0.0
-                }
-            }
-            Pulse::None => 0.0,
-            Pulse::Table { f, wfrac, scale } => {
-                if fr < *wfrac {
-                    let x = fr * scale;
-                    let i = (x as usize).min(f.len() - 2);
+        if fr < self.wfrac {
+            match self.kind {
+                PulseKind::HalfSine => self.peak * (self.pi_over_w * fr).sin(),
+                PulseKind::Table => {
+                    let x = fr * self.scale;
+                    let i = (x as i32).clamp(0, self.last);
                     let w = x - i as f64;
-                    f[i] + w * (f[i + 1] - f[i])
-                } else {
-                    0.0
+                    let ab = &self.f[i as usize..i as usize + 2];
+                    ab[0] + w * (ab[1] - ab[0])
                 }
+                PulseKind::None => 0.0,
             }
+        } else {
+            0.0
         }
     }
 }

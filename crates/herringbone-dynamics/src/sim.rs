@@ -286,9 +286,14 @@ pub fn run_with<M: GearModel, K: Sink<M>>(
             let n_steps = (nd + nk) * n_per;
             let first = nd * n_per;
             let mut rk = Rk4::new(n);
+            // Samples fall on every `stride`-th step start from `first` on: a
+            // running target instead of a division per step.
+            let (mut next, mut j) = (first, 0usize);
             let st = rk.integrate(model, 0.0, h, n_steps, &mut y, |m, k, t, y, d| {
-                if k >= first && (k - first) % stride == 0 {
-                    sink.push(m, ((k - first) / stride) as usize, t, y, d);
+                if k == next {
+                    sink.push(m, j, t, y, d);
+                    j += 1;
+                    next += stride;
                 }
             })?;
             Ok(Counters {
@@ -316,6 +321,7 @@ pub fn run_with<M: GearModel, K: Sink<M>>(
             let dts = tm / spp as f64;
             let t_end = (nd + nk) as f64 * tm;
             let mut dydt = vec![0.0; n];
+            let mut j = 0usize;
             let y0 = y.clone();
             let st = dp54_sampled(
                 &mut s,
@@ -325,9 +331,10 @@ pub fn run_with<M: GearModel, K: Sink<M>>(
                 t_end,
                 (j0..j1).map(|j| j as f64 * dts),
                 |m, ts, ys| {
+                    // The samples arrive in order, once each.
                     m.rhs(ts, ys, &mut dydt);
-                    let j = ((ts / dts).round() as u64 - j0) as usize;
                     sink.push(m, j, ts, ys, &dydt);
+                    j += 1;
                 },
             )?;
             Ok(Counters {

@@ -316,7 +316,10 @@ impl OdeSystem for Model12 {
         24
     }
 
-    #[inline]
+    // Always inlined: the integrators' loops are compiled for the CPU's best
+    // instruction set (herringbone_ode::with_native_isa), and the right-hand side
+    // only gets those instructions where it is inlined into them.
+    #[inline(always)]
     fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
         let y: &[f64; 24] = y.try_into().expect("12-DOF state has 24 entries");
         let dy: &mut [f64; 24] = dy.try_into().expect("12-DOF derivative has 24 entries");

@@ -8,6 +8,35 @@
 pub mod bdf;
 pub mod rk;
 
+/// Run `f` compiled for the best instruction set this CPU offers.
+///
+/// The integrators' loops (and every right-hand side the compiler inlines into
+/// them) are compiled twice: for the portable baseline and, on x86-64, with AVX2
+/// and FMA (x86-64-v3), chosen at run time. The reference C is built with
+/// `-march=native`; without this a Rust build for the default target runs SSE2
+/// code with half the vector width, two-operand forms and a library call for every
+/// `floor`. Results are bitwise the same either way: Rust never contracts
+/// `a * b + c` into an FMA, so only the instruction encoding changes.
+#[inline(always)]
+pub fn with_native_isa<R>(f: impl FnOnce() -> R) -> R {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
+            // SAFETY: the CPU has just been checked for every feature `x86_64_v3`
+            // is compiled with.
+            return unsafe { x86_64_v3(f) };
+        }
+    }
+    f()
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx,avx2,fma,bmi1,bmi2,lzcnt,popcnt")]
+unsafe fn x86_64_v3<R>(f: impl FnOnce() -> R) -> R {
+    f()
+}
+
 /// A first-order system dy/dt = f(t, y) of fixed dimension.
 ///
 /// Implementations must not allocate in [`OdeSystem::rhs`]: it is the hot loop.

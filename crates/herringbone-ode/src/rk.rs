@@ -60,7 +60,7 @@ impl Rk4 {
 
     /// Stages 2–4 and the update, with stage 1 (f(t, y)) already in
     /// [`Rk4::derivative`]'s buffer.
-    #[inline]
+    #[inline(always)]
     fn finish_step<S: OdeSystem + ?Sized>(&mut self, sys: &mut S, t: f64, h: f64, y: &mut [f64]) {
         let n = self.n;
         let (k1, k2, k3, k4, yt) = (
@@ -73,21 +73,13 @@ impl Rk4 {
         let y = &mut y[..n];
         let h2 = 0.5 * h;
         let h6 = h / 6.0;
-        for i in 0..n {
-            yt[i] = y[i] + h2 * k1[i];
-        }
+        axpy_into(yt, y, h2, k1);
         sys.rhs(t + h2, yt, k2);
-        for i in 0..n {
-            yt[i] = y[i] + h2 * k2[i];
-        }
+        axpy_into(yt, y, h2, k2);
         sys.rhs(t + h2, yt, k3);
-        for i in 0..n {
-            yt[i] = y[i] + h * k3[i];
-        }
+        axpy_into(yt, y, h, k3);
         sys.rhs(t + h, yt, k4);
-        for i in 0..n {
-            y[i] += h6 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
-        }
+        rk4_combine(y, h6, k1, k2, k3, k4);
     }
 
     /// Integrate `n_steps` steps of size `h` from `t0` (step `k` starts at
@@ -117,6 +109,33 @@ impl Rk4 {
                 format!("RK4: step size h = {h} must be finite and > 0"),
             ));
         }
+        crate::with_native_isa(
+            #[inline(always)]
+            || self.run_plain(sys, t0, h, n_steps, y, &mut observe),
+        )?;
+        Ok(Rk4Stats {
+            steps: n_steps,
+            rhs_evaluations: 4 * n_steps,
+        })
+    }
+}
+
+impl Rk4 {
+    /// The fixed-step loop (inlined into both instruction-set variants).
+    #[inline(always)]
+    fn run_plain<S, F>(
+        &mut self,
+        sys: &mut S,
+        t0: f64,
+        h: f64,
+        n_steps: u64,
+        y: &mut [f64],
+        observe: &mut F,
+    ) -> Result<()>
+    where
+        S: OdeSystem + ?Sized,
+        F: FnMut(&mut S, u64, f64, &[f64], &[f64]),
+    {
         let n = self.n;
         for k in 0..n_steps {
             let t = t0 + k as f64 * h;
@@ -140,10 +159,47 @@ impl Rk4 {
                 "RK4: state became non-finite",
             ));
         }
-        Ok(Rk4Stats {
-            steps: n_steps,
-            rhs_evaluations: 4 * n_steps,
-        })
+        Ok(())
+    }
+}
+
+/// `out = y + a x`. A function of its own so that the slices are noalias
+/// arguments: inlined into a loop that also inlines a right-hand side, the
+/// compiler could otherwise no longer prove the buffers disjoint and would not
+/// vectorise.
+#[inline(always)]
+fn axpy_into(out: &mut [f64], y: &[f64], a: f64, x: &[f64]) {
+    let n = out.len();
+    let (y, x) = (&y[..n], &x[..n]);
+    for i in 0..n {
+        out[i] = y[i] + a * x[i];
+    }
+}
+
+/// `y += h6 (k1 + 2 (k2 + k3) + k4)`, the RK4 update.
+#[inline(always)]
+fn rk4_combine(y: &mut [f64], h6: f64, k1: &[f64], k2: &[f64], k3: &[f64], k4: &[f64]) {
+    let n = y.len();
+    let (k1, k2, k3, k4) = (&k1[..n], &k2[..n], &k3[..n], &k4[..n]);
+    for i in 0..n {
+        y[i] += h6 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+    }
+}
+
+/// `out = y + h Σ_m a_m k_m`, summed left to right as the tableau reads (the
+/// same rounding as the written-out formula). `out` is a noalias argument, so
+/// the loop vectorises wherever this is inlined.
+#[inline(always)]
+fn lincomb<const M: usize>(out: &mut [f64], y: &[f64], h: f64, a: &[f64; M], k: [&[f64]; M]) {
+    let n = out.len();
+    let y = &y[..n];
+    let k = k.map(|s| &s[..n]);
+    for i in 0..n {
+        let mut s = a[0] * k[0][i];
+        for m in 1..M {
+            s += a[m] * k[m][i];
+        }
+        out[i] = y[i] + h * s;
     }
 }
 
@@ -482,6 +538,11 @@ impl Dp54 {
     /// Take one accepted step (retrying with smaller steps as needed). Fails if the
     /// step size underflows (SciPy's limit: 10 ulp of t) or `max_steps` is reached.
     pub fn step<S: OdeSystem + ?Sized>(&mut self, sys: &mut S) -> Result<()> {
+        self.step_impl(sys)
+    }
+
+    #[inline(always)]
+    fn step_impl<S: OdeSystem + ?Sized>(&mut self, sys: &mut S) -> Result<()> {
         let n = self.n;
         let t = self.t;
         if t >= self.t_end {
@@ -555,7 +616,7 @@ impl Dp54 {
 
     /// One trial step of size h from (t, y): fills K[1..7] and y_new, returns the
     /// scaled RMS error norm.
-    #[inline]
+    #[inline(always)]
     fn attempt<S: OdeSystem + ?Sized>(&mut self, sys: &mut S, t: f64, h: f64, rtol: f64) -> f64 {
         let n = self.n;
         let y = &self.y[..n];
@@ -567,36 +628,32 @@ impl Dp54 {
         let (k3, rest) = rest.split_at_mut(n);
         let (k4, rest) = rest.split_at_mut(n);
         let (k5, k6) = rest.split_at_mut(n);
-        let k0 = &k0[..n];
-        for i in 0..n {
-            yt[i] = y[i] + h * (A1[0] * k0[i]);
-        }
+        let (k0, k1, k2, k3, k4, k5) = (
+            &k0[..n],
+            &mut k1[..n],
+            &mut k2[..n],
+            &mut k3[..n],
+            &mut k4[..n],
+            &mut k5[..n],
+        );
+        lincomb(yt, y, h, &A1, [k0]);
         sys.rhs(t + C[1] * h, yt, k1);
-        for i in 0..n {
-            yt[i] = y[i] + h * (A2[0] * k0[i] + A2[1] * k1[i]);
-        }
+        lincomb(yt, y, h, &A2, [k0, k1]);
         sys.rhs(t + C[2] * h, yt, k2);
-        for i in 0..n {
-            yt[i] = y[i] + h * (A3[0] * k0[i] + A3[1] * k1[i] + A3[2] * k2[i]);
-        }
+        lincomb(yt, y, h, &A3, [k0, k1, k2]);
         sys.rhs(t + C[3] * h, yt, k3);
-        for i in 0..n {
-            yt[i] = y[i] + h * (A4[0] * k0[i] + A4[1] * k1[i] + A4[2] * k2[i] + A4[3] * k3[i]);
-        }
+        lincomb(yt, y, h, &A4, [k0, k1, k2, k3]);
         sys.rhs(t + C[4] * h, yt, k4);
-        for i in 0..n {
-            yt[i] = y[i]
-                + h * (A5[0] * k0[i]
-                    + A5[1] * k1[i]
-                    + A5[2] * k2[i]
-                    + A5[3] * k3[i]
-                    + A5[4] * k4[i]);
-        }
+        lincomb(yt, y, h, &A5, [k0, k1, k2, k3, k4]);
         sys.rhs(t + C[5] * h, yt, k5);
-        for i in 0..n {
-            y_new[i] = y[i]
-                + h * (B[0] * k0[i] + B[2] * k2[i] + B[3] * k3[i] + B[4] * k4[i] + B[5] * k5[i]);
-        }
+        // B[1] = 0: the sum skips K[1], in the same order as the tableau.
+        lincomb(
+            y_new,
+            y,
+            h,
+            &[B[0], B[2], B[3], B[4], B[5]],
+            [k0, k2, k3, k4, k5],
+        );
         let k6 = &mut k6[..n];
         sys.rhs(t + h, y_new, k6);
         let atol = &self.atol[..n];
@@ -619,7 +676,7 @@ impl Dp54 {
     /// The dense-output state at `t` in `[t_old, t]` of the last accepted step
     /// (SciPy's quartic interpolant, order 4), written into `out`. Valid until the
     /// next [`Dp54::step`].
-    #[inline]
+    #[inline(always)]
     pub fn dense(&self, t: f64, out: &mut [f64]) {
         let n = self.n;
         let h = self.h;
@@ -629,18 +686,17 @@ impl Dp54 {
             let p = &P[l];
             *wl = x * (p[0] + x * (p[1] + x * (p[2] + x * p[3])));
         }
-        let y_old = &self.y_old[..n];
         let k = &self.k[..7 * n];
-        let out = &mut out[..n];
-        for i in 0..n {
-            out[i] = y_old[i]
-                + h * (w[0] * k[i]
-                    + w[2] * k[2 * n + i]
-                    + w[3] * k[3 * n + i]
-                    + w[4] * k[4 * n + i]
-                    + w[5] * k[5 * n + i]
-                    + w[6] * k[6 * n + i]);
-        }
+        let kl = |l: usize| &k[l * n..(l + 1) * n];
+        // w[1] multiplies K[1], whose row of P is zero: skipped, as SciPy's
+        // product with a zero row adds nothing.
+        lincomb(
+            &mut out[..n],
+            &self.y_old[..n],
+            h,
+            &[w[0], w[2], w[3], w[4], w[5], w[6]],
+            [kl(0), kl(2), kl(3), kl(4), kl(5), kl(6)],
+        );
     }
 }
 
@@ -688,19 +744,26 @@ where
         }
         samples.next();
     }
-    while solver.t() < t_end {
-        solver.step(sys)?;
-        let t_new = solver.t();
-        while let Some(&ts) = samples.peek() {
-            if ts > t_new {
-                break;
+    let r = crate::with_native_isa(
+        #[inline(always)]
+        || -> Result<()> {
+            while solver.t() < t_end {
+                solver.step_impl(sys)?;
+                let t_new = solver.t();
+                while let Some(&ts) = samples.peek() {
+                    if ts > t_new {
+                        break;
+                    }
+                    solver.dense(ts, &mut ys);
+                    observe(sys, ts, &ys);
+                    samples.next();
+                }
             }
-            solver.dense(ts, &mut ys);
-            observe(sys, ts, &ys);
-            samples.next();
-        }
-    }
+            Ok(())
+        },
+    );
     solver.return_scratch(ys);
+    r?;
     Ok(solver.stats())
 }
 
