@@ -135,6 +135,13 @@ pub struct MeshRaw {
     /// Fourier coefficients relative to the mean: k = k̄ [1 + Σ a_h cos 2πhφ + b_h sin 2πhφ].
     pub fourier_cos: Option<Vec<f64>>,
     pub fourier_sin: Option<Vec<f64>>,
+    /// The right half's own table, in the right half's phase (0 at its own mesh-in;
+    /// `model.stagger_fraction` is applied on top): a CSV file (`stiffness = "csv"`)
+    /// or Fourier coefficients (`stiffness = "fourier"`, same mean). Absent: the
+    /// right half uses the left half's table.
+    pub table_csv_right: Option<String>,
+    pub fourier_cos_right: Option<Vec<f64>>,
+    pub fourier_sin_right: Option<Vec<f64>>,
     /// "half_sine" (default), "none", or "impact" (the impact stage's force).
     pub impact: Option<String>,
     pub impact_peak_n: Option<f64>,
@@ -186,11 +193,20 @@ pub enum StiffnessSource {
 /// Data from other stages, passed in as plain numbers.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct External {
-    /// Mesh stiffness of one half over one mesh period, phase j/n, phase 0 at a
-    /// mesh-in (N/m).
+    /// Mesh stiffness of the left half over one mesh period, phase j/n, phase 0 at
+    /// its mesh-in (N/m).
     pub stiffness: Option<Vec<f64>>,
-    /// The mesh-in impact pulse per half.
+    /// The mesh-in impact pulse of the left half.
     pub impact: Option<ImpactPulse>,
+    /// The right half's stiffness in the right half's own phase (0 at its own
+    /// mesh-in, j/n); `None`: the left half's table.
+    pub stiffness_right: Option<Vec<f64>>,
+    /// The right half's impact pulse (phase 0 at its own mesh-in); `None`: the left's.
+    pub impact_right: Option<ImpactPulse>,
+    /// Phase of the right half's mesh-in relative to the left's, in mesh periods
+    /// in [0, 1) (the LTCA's `stiffness.stagger`), when the other stages' right-half
+    /// data are used; it becomes the model's stagger.
+    pub stagger: Option<f64>,
 }
 
 /// The dynamics sections of a case, read and checked key by key.
@@ -414,7 +430,21 @@ impl DynamicsCase {
                 "applies only with model.floating_pinion = false",
             ));
         }
-        p.stagger = self.model.stagger_fraction.unwrap_or(0.0);
+        p.stagger = match (self.model.stagger_fraction, ext.stagger) {
+            (Some(s), Some(e)) if (s - e).abs() > 1e-12 => {
+                return Err(Error::input(
+                    "model.stagger_fraction",
+                    herringbone_core::input::fmt_num(s),
+                    format!(
+                        "differs from the stagger {} (mesh periods) of the LTCA/impact stages' right half (stiffness.stagger); give the stagger once, in [stiffness]",
+                        herringbone_core::input::fmt_num(e)
+                    ),
+                ))
+            }
+            (Some(s), _) => s,
+            (None, Some(e)) => e,
+            (None, None) => 0.0,
+        };
         p.validate("lumped")?;
         Ok(p)
     }
@@ -475,7 +505,11 @@ impl DynamicsCase {
                 excitation::resample_periodic(ph, k, n_tab, "mesh.table")?
             }
             StiffnessSource::Csv(path) => {
-                let (ph, k) = read_stiffness_csv(&self.base_dir.join(path), g.pinion.teeth)?;
+                let (ph, k) = read_stiffness_csv(
+                    &self.base_dir.join(path),
+                    g.pinion.teeth,
+                    "mesh.table_csv",
+                )?;
                 excitation::resample_periodic(&ph, &k, n_tab, "mesh.table_csv")?
             }
             StiffnessSource::Ltca => ext.stiffness.clone().ok_or_else(|| {
@@ -486,6 +520,7 @@ impl DynamicsCase {
                 )
             })?,
         };
+        let k_table_right = self.right_table(g, ext, k_mean, n_tab)?;
         let k0 = k_table.iter().sum::<f64>() / k_table.len() as f64;
         let kbr =
             |key: &str, v: Option<f64>, dflt: f64| check(key, v.unwrap_or(dflt)).non_negative();
@@ -574,9 +609,62 @@ impl DynamicsCase {
             k_pz: 0.0,
             c_pz: 0.0,
             stagger: 0.0,
-            k_table_right: Vec::new(),
-            impact_right: None,
+            k_table_right,
+            impact_right: if self.impact_from_stage {
+                ext.impact_right.clone()
+            } else {
+                None
+            },
         })
+    }
+
+    /// The right half's own stiffness table (empty: the left's), from the
+    /// `[mesh]` `*_right` keys or the LTCA's right half.
+    fn right_table(
+        &self,
+        g: &herringbone_geometry::GearPair,
+        ext: &External,
+        k_mean: f64,
+        n_tab: usize,
+    ) -> Result<Vec<f64>> {
+        let m = &self.mesh;
+        let fourier_right = m.fourier_cos_right.is_some() || m.fourier_sin_right.is_some();
+        let wrong = |key: &str, needs: &str| {
+            Err(Error::input(
+                format!("mesh.{key}"),
+                "<given>",
+                format!("applies only with mesh.stiffness = \"{needs}\""),
+            ))
+        };
+        match &self.stiffness {
+            StiffnessSource::Csv(_) if fourier_right => wrong("fourier_cos_right", "fourier"),
+            StiffnessSource::Csv(_) => match &m.table_csv_right {
+                Some(path) => {
+                    let (ph, k) = read_stiffness_csv(
+                        &self.base_dir.join(path),
+                        g.pinion.teeth,
+                        "mesh.table_csv_right",
+                    )?;
+                    excitation::resample_periodic(&ph, &k, n_tab, "mesh.table_csv_right")
+                }
+                None => Ok(Vec::new()),
+            },
+            StiffnessSource::Fourier(..) if m.table_csv_right.is_some() => {
+                wrong("table_csv_right", "csv")
+            }
+            StiffnessSource::Fourier(..) if fourier_right => {
+                Ok(excitation::stiffness_from_fourier(
+                    k_mean,
+                    m.fourier_cos_right.as_deref().unwrap_or(&[]),
+                    m.fourier_sin_right.as_deref().unwrap_or(&[]),
+                    n_tab,
+                ))
+            }
+            _ if m.table_csv_right.is_some() => wrong("table_csv_right", "csv"),
+            _ if fourier_right => wrong("fourier_cos_right", "fourier"),
+            StiffnessSource::Ltca => Ok(ext.stiffness_right.clone().unwrap_or_default()),
+            _ => Ok(Vec::new()),
+        }
     }
 }
 
@@ -661,21 +749,26 @@ pub fn lumped_params(l: &LumpedRaw) -> Result<Params12> {
 
 /// Read a stiffness CSV: header row, columns `phase` (0..1) or `angle_deg`
 /// (pinion rotation; one mesh period is 360/z_p deg) and `stiffness_n_per_m`.
-pub fn read_stiffness_csv(path: &std::path::Path, z_p: u32) -> Result<(Vec<f64>, Vec<f64>)> {
+/// `key` names the case key in errors.
+pub fn read_stiffness_csv(
+    path: &std::path::Path,
+    z_p: u32,
+    key: &str,
+) -> Result<(Vec<f64>, Vec<f64>)> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
     let mut lines = text
         .lines()
         .filter(|l| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
     let header = lines
         .next()
-        .ok_or_else(|| Error::input("mesh.table_csv", path.display(), "is empty"))?;
+        .ok_or_else(|| Error::input(key, path.display(), "is empty"))?;
     let cols: Vec<String> = header.split(',').map(|c| c.trim().to_lowercase()).collect();
     let ix = cols
         .iter()
         .position(|c| c == "phase" || c == "angle_deg")
         .ok_or_else(|| {
             Error::input(
-                "mesh.table_csv",
+                key,
                 path.display(),
                 format!(
                     "needs a column `phase` or `angle_deg`; found {}",
@@ -689,7 +782,7 @@ pub fn read_stiffness_csv(path: &std::path::Path, z_p: u32) -> Result<(Vec<f64>,
         .position(|c| c == "stiffness_n_per_m")
         .ok_or_else(|| {
             Error::input(
-                "mesh.table_csv",
+                key,
                 path.display(),
                 format!(
                     "needs a column `stiffness_n_per_m`; found {}",
@@ -707,7 +800,7 @@ pub fn read_stiffness_csv(path: &std::path::Path, z_p: u32) -> Result<(Vec<f64>,
                 .filter(|v| v.is_finite())
                 .ok_or_else(|| {
                     Error::input(
-                        format!("mesh.table_csv:{}", lineno + 2),
+                        format!("{key}:{}", lineno + 2),
                         l,
                         "every row needs finite numbers in the phase/angle and stiffness columns",
                     )

@@ -53,9 +53,17 @@ pub struct Summary {
 
 /// Data the other stages contribute, computed here when the case asks for it:
 /// `[mesh] stiffness = "ltca"` runs the LTCA stage (herringbone-contact) and takes
-/// the left half's k(phase) table (phase 0 at its mesh-in); `[mesh] impact =
-/// "impact"` runs the impact stage (herringbone-impact) and takes the left half's
-/// cushioned half-sine pulse (peak F_s, contact time t_c).
+/// both halves' k(phase) tables; `[mesh] impact = "impact"` runs the impact stage
+/// (herringbone-impact) and takes both halves' cushioned half-sine pulses (peak
+/// F_s, contact time t_c).
+///
+/// Phase origins: the LTCA's positions k/n are on the left half's phase (0 at the
+/// left half's mesh-in); its right half at position k is at its own pair phase
+/// ψ = k/n + s, s = `stiffness.stagger` (so the right half meshes in at k/n = −s).
+/// The model reads the right half at its own phase t/T_m + stagger, so the right
+/// table is handed over in its own phase (the LTCA column shifted by s) and the
+/// model's stagger is s mod 1: the stagger is applied once, and the right pulse
+/// (phase 0 at the right half's own mesh-in) starts at the right half's mesh-in.
 fn external(
     case: &Case,
     dc: &DynamicsCase,
@@ -67,51 +75,104 @@ fn external(
         return Ok((ext, notes));
     }
     if dc.stiffness == StiffnessSource::Ltca {
-        let (_, _, cycle) = herringbone_contact::run_case(&case.text, &case.file)?;
+        let (_, st, cycle) = herringbone_contact::run_case(&case.text, &case.file)?;
         let n = match dc.mesh.table_samples {
             Some(v) => {
                 herringbone_core::check("mesh.table_samples", v).integer_in(8, 65536)? as usize
             }
             None => 256,
         };
-        let half = &cycle.halves[0];
+        let stagger = st.stagger.rem_euclid(1.0);
+        let left = &cycle.halves[0];
+        let right = &cycle.halves[1];
         let table = herringbone_dynamics::excitation::resample_periodic(
             &cycle.phase,
-            &half.stiffness,
+            &left.stiffness,
             n,
             "ltca",
         )?;
-        notes.push(format!(
-            "mesh stiffness from the LTCA: mean {:.4e} N/m per half, fluctuation {:.2} %, loaded contact ratio {:.3}",
-            half.mean_stiffness, half.fluctuation_percent, half.loaded_contact_ratio
-        ));
+        let table_right =
+            own_phase_table(&cycle.phase, &right.stiffness, stagger, n, "ltca.right")?;
+        for (name, h) in [("left", left), ("right", right)] {
+            notes.push(format!(
+                "mesh stiffness from the LTCA, {name} half: mean {:.4e} N/m, fluctuation {:.2} %, loaded contact ratio {:.3}",
+                h.mean_stiffness, h.fluctuation_percent, h.loaded_contact_ratio
+            ));
+        }
         ext.stiffness = Some(table);
+        ext.stiffness_right = Some(table_right);
+        ext.stagger = Some(stagger);
     }
     if dc.impact_from_stage {
         let ia = herringbone_impact::from_case(&case.text, &case.file)?;
-        let h = &ia.halves[0];
-        let w = h.width_fraction();
-        ext.impact = Some(if w < 1.0 {
-            herringbone_dynamics::excitation::ImpactPulse::HalfSine {
-                peak_n: h.pulse.peak_force,
-                width_fraction: w,
-            }
-        } else {
-            // Contact longer than a mesh period: the impact stage's superposed table.
-            let t = h.force_table(1024);
-            herringbone_dynamics::excitation::ImpactPulse::Table {
-                force_n: t,
-                width_fraction: 1.0,
-            }
-        });
-        notes.push(format!(
-            "impact from the impact stage: F_s = {:.1} N over {:.1} % of the mesh period (v_s = {:.4} m/s)",
-            h.pulse.peak_force,
-            100.0 * w,
-            h.impact_velocity
-        ));
+        let pulses: Vec<_> = ia.halves.iter().map(pulse_of).collect();
+        for (name, h) in ["left", "right"].iter().zip(ia.halves.iter()) {
+            notes.push(format!(
+                "impact from the impact stage, {name} half: F_s = {:.1} N over {:.1} % of the mesh period (v_s = {:.4} m/s)",
+                h.pulse.peak_force,
+                100.0 * h.width_fraction(),
+                h.impact_velocity
+            ));
+        }
+        ext.impact = Some(pulses[0].clone());
+        ext.impact_right = Some(pulses[1].clone());
+        if ext.stagger.is_none() {
+            let st = herringbone_contact::StiffnessSettings::from_case(&case.text, &case.file)?;
+            ext.stagger = Some(st.stagger.rem_euclid(1.0));
+        }
     }
     Ok((ext, notes))
+}
+
+/// One half's impact pulse for the dynamics.
+fn pulse_of(h: &herringbone_impact::HalfImpact) -> herringbone_dynamics::excitation::ImpactPulse {
+    let w = h.width_fraction();
+    if w < 1.0 {
+        herringbone_dynamics::excitation::ImpactPulse::HalfSine {
+            peak_n: h.pulse.peak_force,
+            width_fraction: w,
+        }
+    } else {
+        // Contact longer than a mesh period: the impact stage's superposed table.
+        herringbone_dynamics::excitation::ImpactPulse::Table {
+            force_n: h.force_table(1024),
+            width_fraction: 1.0,
+        }
+    }
+}
+
+/// A table given at the common phases `phase` (left half's origin) of a half whose
+/// own phase there is `phase + shift`, resampled to `n` samples of its own phase.
+fn own_phase_table(
+    phase: &[f64],
+    value: &[f64],
+    shift: f64,
+    n: usize,
+    key: &str,
+) -> Result<Vec<f64>> {
+    let mut rows: Vec<(f64, f64)> = phase
+        .iter()
+        .zip(value)
+        .map(|(&p, &v)| ((p + shift).rem_euclid(1.0), v))
+        .collect();
+    rows.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let (ph, v): (Vec<f64>, Vec<f64>) = rows.into_iter().unzip();
+    herringbone_dynamics::excitation::resample_periodic(&ph, &v, n, key)
+}
+
+/// The right half's table read at the common phase j/n (the model reads it at
+/// j/n + stagger).
+fn right_on_common_phase(p: &herringbone_dynamics::twelve::Params12) -> Vec<f64> {
+    let r = &p.k_table_right;
+    let n = r.len();
+    (0..n)
+        .map(|j| {
+            let x = (j as f64 / n as f64 + p.stagger).rem_euclid(1.0) * n as f64;
+            let i = (x.floor() as usize).min(n - 1);
+            let w = x - i as f64;
+            r[i] + w * (r[(i + 1) % n] - r[i])
+        })
+        .collect()
 }
 
 /// Build the model of a case and run it with every channel recorded.
@@ -127,7 +188,7 @@ pub fn simulate(case: &Case) -> Result<SimulateOutcome> {
         .as_ref()
         .map(|p| p.warnings.clone())
         .unwrap_or_default();
-    let p12 = dc.params12(pair.as_ref(), &ext)?;
+    let mut p12 = dc.params12(pair.as_ref(), &ext)?;
     if dc.lumped.is_some() {
         notes.push("lumped parameters from [lumped]".into());
     }
@@ -145,6 +206,16 @@ pub fn simulate(case: &Case) -> Result<SimulateOutcome> {
             run_model(m, &dc, notes, warnings)
         }
         Kind::SixDof => {
+            // Paper 001's model merges the halves: with a right table of its own the
+            // merged stiffness is the mean of the halves at the common phase (the
+            // impact stays the left half's, doubled).
+            if !p12.k_table_right.is_empty() && p12.k_table_right.len() == p12.k_table.len() {
+                let r = right_on_common_phase(&p12);
+                for (l, r) in p12.k_table.iter_mut().zip(r) {
+                    *l = 0.5 * (*l + r);
+                }
+                notes.push("6-DOF: the halves merged; mesh stiffness = mean of the two halves' tables at the common phase".into());
+            }
             let path = pair.as_ref().map(|g| {
                 let pc = g.path_of_contact();
                 ContactPath {
@@ -301,5 +372,127 @@ impl SimulateOutcome {
             .collect::<Result<_>>()?;
         m.insert("mesh_harmonics".into(), Value::Array(h));
         Ok(Value::Object(m))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const CASE_330: &str = include_str!("../../../examples/paper000_contact_ratio_330.toml");
+
+    /// The ε 3.30 case, short run, a coarse LTCA (the right half's handling is
+    /// what is tested, not the LTCA's resolution), plus `extra` TOML.
+    fn case(extra: &str) -> Case {
+        let text = CASE_330
+            .replace("discard_cycles = 100", "discard_cycles = 10")
+            .replace("keep_cycles = 200", "keep_cycles = 20")
+            + "\n[stiffness]\npositions = 32\nslices = 16\n"
+            + extra;
+        Case {
+            text,
+            file: "test.toml".into(),
+        }
+    }
+
+    fn rms(v: &[f64]) -> f64 {
+        (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt()
+    }
+
+    #[test]
+    fn misaligned_right_half_gives_different_half_forces() {
+        let c = case("[stiffness.right]\nlead_slope_deviation_um = 8.0\n");
+        let dc = dcase::read(&c.text, &c.file).unwrap();
+        let pair = herringbone_geometry::from_case(&c.text, &c.file).unwrap();
+        let (ext, _) = external(&c, &dc, Some(&pair)).unwrap();
+        let (l, r) = (
+            ext.stiffness.as_ref().unwrap(),
+            ext.stiffness_right.as_ref().unwrap(),
+        );
+        let diff = rms(&l.iter().zip(r).map(|(a, b)| a - b).collect::<Vec<_>>());
+        // An 8 µm lead slope deviation changes the loaded contact of a 75 mm
+        // face markedly: the tables must differ by more than 1 % RMS.
+        assert!(diff > 0.01 * rms(l), "tables differ by {diff}");
+        assert_ne!(ext.impact, ext.impact_right);
+        let out = simulate(&c).unwrap();
+        let f = &out.record.force;
+        let d = rms(&f[0]
+            .iter()
+            .zip(&f[1])
+            .map(|(a, b)| a - b)
+            .collect::<Vec<_>>());
+        assert!(
+            d > 0.01 * rms(&f[0]),
+            "dynamic forces of the halves differ by {d} N RMS only"
+        );
+    }
+
+    #[test]
+    fn identical_halves_give_the_single_table_result() {
+        let c = case("");
+        let dc = dcase::read(&c.text, &c.file).unwrap();
+        let pair = herringbone_geometry::from_case(&c.text, &c.file).unwrap();
+        let (ext, _) = external(&c, &dc, Some(&pair)).unwrap();
+        // Both halves alike: the LTCA computes the same numbers for each.
+        assert_eq!(ext.stiffness, ext.stiffness_right);
+        assert_eq!(ext.impact, ext.impact_right);
+        assert_eq!(ext.stagger, Some(0.0));
+        let out = simulate(&c).unwrap();
+        // The same model fed only the left half's data (the previous pipeline).
+        let left_only = External {
+            stiffness_right: None,
+            impact_right: None,
+            stagger: None,
+            ..ext.clone()
+        };
+        let p = dc.params12(Some(&pair), &left_only).unwrap();
+        assert!(p.k_table_right.is_empty() && p.impact_right.is_none());
+        let old = run_model(Model12::new(p).unwrap(), &dc, vec![], vec![]).unwrap();
+        // Bitwise: the right half's excitation is the same numbers either way.
+        assert_eq!(out.record.force, old.record.force);
+        assert_eq!(out.summary, old.summary);
+        // And the halves stay equal.
+        assert_eq!(out.record.force[0], out.record.force[1]);
+    }
+
+    #[test]
+    fn ltca_stagger_is_applied_once() {
+        // Stagger 0.25 = 8 of 32 LTCA positions: the right half's own-phase table
+        // is the left's exactly (identical halves), and the model's stagger is 0.25.
+        let c = case("stagger = 0.25\n");
+        let dc = dcase::read(&c.text, &c.file).unwrap();
+        let pair = herringbone_geometry::from_case(&c.text, &c.file).unwrap();
+        let (ext, _) = external(&c, &dc, Some(&pair)).unwrap();
+        assert_eq!(ext.stagger, Some(0.25));
+        let (l, r) = (
+            ext.stiffness.as_ref().unwrap(),
+            ext.stiffness_right.as_ref().unwrap(),
+        );
+        for (a, b) in l.iter().zip(r) {
+            // Rounding of k/n + 0.25 in the phase shift only.
+            assert!((a - b).abs() < 1e-9 * a, "{a} vs {b}");
+        }
+        let p = dc.params12(Some(&pair), &ext).unwrap();
+        assert_eq!(p.stagger, 0.25);
+        // Common-phase view of the right half = the LTCA's right column.
+        let (_, _, cycle) = herringbone_contact::run_case(&c.text, &c.file).unwrap();
+        let common = right_on_common_phase(&p);
+        let n = common.len();
+        for k in 0..32 {
+            let j = k * n / 32;
+            let want = cycle.halves[1].stiffness[k];
+            assert!((common[j] - want).abs() < 1e-6 * want, "k {k}");
+        }
+        // A second, different stagger in [model] is an input error naming the key.
+        let c2 = case("stagger = 0.25\n");
+        let c2 = Case {
+            text: c2.text.replace(
+                "floating_pinion = true",
+                "floating_pinion = true\nstagger_fraction = 0.5",
+            ),
+            ..c2
+        };
+        let e = simulate(&c2).unwrap_err().to_string();
+        assert!(e.contains("model.stagger_fraction"), "{e}");
     }
 }
