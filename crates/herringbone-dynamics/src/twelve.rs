@@ -173,10 +173,6 @@ pub struct Model12 {
     /// sin β₁ in Δ (0 when the axial coupling of the mesh is removed).
     sb_delta: f64,
     inv_tm: f64,
-    inv_mp: f64,
-    inv_mg: f64,
-    inv_ip: f64,
-    inv_ig: f64,
     table: PhaseTable,
     pulse: Pulse,
     /// The right half's table and pulse (copies of the left's unless given).
@@ -185,6 +181,11 @@ pub struct Model12 {
     /// Whether the right half's excitation differs from the left's at the same
     /// phase (own table or pulse, or a stagger).
     halves_differ: bool,
+    /// Support damping, stiffness and inverse inertia per DOF, in DOF order, so
+    /// the twelve equations of motion run as one vectorisable loop.
+    c_dof: [f64; 12],
+    k_dof: [f64; 12],
+    inv_dof: [f64; 12],
     /// Counts right-hand-side calls (the integrators' own count is separate).
     pub rhs_calls: u64,
 }
@@ -203,7 +204,23 @@ impl Model12 {
         let halves_differ = params.stagger != 0.0
             || !params.k_table_right.is_empty()
             || params.impact_right.is_some();
+        let p = &params;
+        let half_c = [p.c_py, p.c_pz, p.c_pt, p.c_gy, p.c_gz, p.c_gt];
+        let half_k = [p.k_py, p.k_pz, p.k_pt, p.k_gy, p.k_gz, p.k_gt];
+        let half_inv = [
+            1.0 / p.m_p,
+            1.0 / p.m_p,
+            1.0 / p.I_p,
+            1.0 / p.m_g,
+            1.0 / p.m_g,
+            1.0 / p.I_g,
+        ];
+        let both = |h: [f64; 6]| std::array::from_fn(|i| h[i % 6]);
+        let (c_dof, k_dof, inv_dof) = (both(half_c), both(half_k), both(half_inv));
         Ok(Model12 {
+            c_dof,
+            k_dof,
+            inv_dof,
             table_right,
             pulse_right,
             halves_differ,
@@ -211,10 +228,6 @@ impl Model12 {
             sb: params.beta_1_rad.sin(),
             sb_delta: params.beta_1_rad.sin(),
             inv_tm: 1.0 / params.mesh_period_s,
-            inv_mp: 1.0 / params.m_p,
-            inv_mg: 1.0 / params.m_g,
-            inv_ip: 1.0 / params.I_p,
-            inv_ig: 1.0 / params.I_g,
             pulse: Pulse::new(&params.impact),
             table,
             params,
@@ -333,26 +346,36 @@ impl OdeSystem for Model12 {
         let dd2 = cb * (v[6] - v[9] + rp * v[8] - rg * v[11]) - self.sb_delta * (v[7] - v[10]);
         let w1 = p.c_m * dd1 + km1 * dead_zone(d1, b);
         let w2 = p.c_m * dd2 + km2 * dead_zone(d2, b);
-        let sb = self.sb;
-        let (fy1, fz1, fy2, fz2) = (cb * w1, sb * w1, cb * w2, -sb * w2);
         let pz = p.c_pz12 * (v[1] - v[7]) + p.k_pz12 * (q[1] - q[7]);
         let gz = p.c_gz12 * (v[4] - v[10]) + p.k_gz12 * (q[4] - q[10]);
         let (tq_p1, tq_g1) = (p.T_p - fs1 * rp, fs1 * rg - p.T_g);
         let (tq_p2, tq_g2) = (p.T_p - fs2 * rp, fs2 * rg - p.T_g);
-        dy[..12].copy_from_slice(v);
-        let a = &mut dy[12..];
-        a[0] = (-fy1 - p.c_py * v[0] - p.k_py * q[0]) * self.inv_mp;
-        a[1] = (-fz1 - pz - p.c_pz * v[1] - p.k_pz * q[1]) * self.inv_mp;
-        a[2] = (-fy1 * rp + tq_p1 - p.c_pt * v[2] - p.k_pt * q[2]) * self.inv_ip;
-        a[3] = (fy1 - p.c_gy * v[3] - p.k_gy * q[3]) * self.inv_mg;
-        a[4] = (fz1 - p.c_gz * v[4] - p.k_gz * q[4] - gz) * self.inv_mg;
-        a[5] = (fy1 * rg + tq_g1 - p.c_gt * v[5] - p.k_gt * q[5]) * self.inv_ig;
-        a[6] = (-fy2 - p.c_py * v[6] - p.k_py * q[6]) * self.inv_mp;
-        a[7] = (-fz2 + pz - p.c_pz * v[7] - p.k_pz * q[7]) * self.inv_mp;
-        a[8] = (-fy2 * rp + tq_p2 - p.c_pt * v[8] - p.k_pt * q[8]) * self.inv_ip;
-        a[9] = (fy2 - p.c_gy * v[9] - p.k_gy * q[9]) * self.inv_mg;
-        a[10] = (fz2 - p.c_gz * v[10] - p.k_gz * q[10] + gz) * self.inv_mg;
-        a[11] = (fy2 * rg + tq_g2 - p.c_gt * v[11] - p.k_gt * q[11]) * self.inv_ig;
+        // Generalised forces from the meshes, torques and axial couplings: every
+        // equation then reads ((F − c v) − k q + G) / m, evaluated in the order
+        // the equations above are written (G: the gear coupling, added last; the
+        // zero G of the other rows adds nothing).
+        let (fy1, fz1, fy2, fz2) = (cb * w1, self.sb * w1, cb * w2, -self.sb * w2);
+        let f = [
+            -fy1,
+            -fz1 - pz,
+            -fy1 * rp + tq_p1,
+            fy1,
+            fz1,
+            fy1 * rg + tq_g1,
+            -fy2,
+            -fz2 + pz,
+            -fy2 * rp + tq_p2,
+            fy2,
+            fz2,
+            fy2 * rg + tq_g2,
+        ];
+        let g = [0.0, 0.0, 0.0, 0.0, -gz, 0.0, 0.0, 0.0, 0.0, 0.0, gz, 0.0];
+        let (dq, a) = dy.split_at_mut(12);
+        dq.copy_from_slice(v);
+        let (c, k, inv) = (&self.c_dof, &self.k_dof, &self.inv_dof);
+        for i in 0..12 {
+            a[i] = (f[i] - c[i] * v[i] - k[i] * q[i] + g[i]) * inv[i];
+        }
     }
 }
 
