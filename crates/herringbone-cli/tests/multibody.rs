@@ -143,10 +143,12 @@ gear_a_fx_n,gear_a_fy_n,gear_a_fz_n,gear_b_fx_n,gear_b_fy_n,gear_b_fz_n"
 }
 
 #[test]
-#[ignore = "known failure: with bushings the BDF step collapses at the first tooth contact (t ≈ 6 ms); revolute joints work"]
 fn bushing_support_runs_and_gives_bearing_forces() {
+    // Bushing bearings (stiffness and damping per direction): 14 states. This used to
+    // fail at the first tooth contact (t ≈ 6 ms) because of a wrong LU solve in the BDF
+    // (fixed; see herringbone-ode bdf::tests::lu_solve_is_exact_with_many_row_interchanges).
     let dir = tempfile::tempdir().unwrap();
-    let case = short_case(dir.path(), 0.06, 600, &|t| {
+    let case = short_case(dir.path(), 0.1, 1000, &|t| {
         t.replace("support = \"revolute\"", "support = \"bushing\"")
             + "\n[multibody.bushing]\nradial_stiffness_n_per_m = 5e8\naxial_stiffness_n_per_m = 5e8\n"
     });
@@ -163,10 +165,34 @@ fn bushing_support_runs_and_gives_bearing_forces() {
             .output()
             .unwrap(),
     );
+    // Symmetric bearings, halves in phase: each bearing carries half the transverse mesh
+    // force, √(F_t² + F_r²)/2 = 127.29 N (F_t 237.76, F_r 90.99 N at 10 N m) on average;
+    // 2 %: the steady window (0.05–0.1 s) still holds some start-up ringing and the
+    // radial force grows with the 0.1 mm backlash's working pressure angle (+1.5 %).
+    let want = 0.5 * (237.7641f64.powi(2) + 90.9926f64.powi(2)).sqrt();
     let b = &v["mean_bearing_force_n"];
     for k in ["pinion_a", "pinion_b", "gear_a", "gear_b"] {
-        // After the load ramp each bearing carries about a quarter of 2 × F_n-ish loads: > 10 N.
-        assert!(b[k].as_f64().unwrap() > 10.0, "{k}: {}", b[k]);
+        let got = b[k].as_f64().unwrap();
+        assert!((got - want).abs() < 0.02 * want, "{k}: {got} vs {want}");
+    }
+    // The bushing forces on the housing balance the mesh force on average: the pinion's
+    // and the gear's bearings carry equal and opposite loads over the steady window.
+    let csv = std::fs::read_to_string(out.join("bearing_forces.csv")).unwrap();
+    let rows: Vec<Vec<f64>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .filter(|r: &Vec<f64>| r[0] >= 0.05)
+        .collect();
+    for c in 0..2 {
+        let mean = |i: usize| rows.iter().map(|r| r[i]).sum::<f64>() / rows.len() as f64;
+        let pin = mean(1 + c) + mean(4 + c);
+        let gear = mean(7 + c) + mean(10 + c);
+        // 1 %: the centres' inertia forces average out only over whole periods.
+        assert!(
+            (pin + gear).abs() < 0.01 * pin.abs().max(gear.abs()),
+            "component {c}: pinion {pin}, gear {gear}"
+        );
     }
 }
 

@@ -131,9 +131,21 @@ pub fn split_bearings(total: [f64; 3], moment: [f64; 2], za: f64, zb: f64) -> [[
     ]
 }
 
-/// Run the case. `progress(t)` is called as the integration passes output times.
-pub fn simulate(text: &str, file: &str, mut progress: impl FnMut(f64, f64)) -> Result<Simulation> {
-    let started = std::time::Instant::now();
+/// The pieces of a run, before integration: the pair, the validated config, the
+/// model and the BDF options (tolerances from `multibody.error`).
+pub struct Setup {
+    pub pair: GearPair,
+    pub config: MultibodyConfig,
+    pub model: Model,
+    pub options: BdfOptions,
+    /// Reference pinion speed (rad/s): the drive speed, or `[operating]`'s for a torque drive.
+    pub reference_speed: f64,
+    /// Transverse backlash at the assembled centre distance (m).
+    pub transverse_backlash: f64,
+}
+
+/// Read and validate the case into a [`Setup`].
+pub fn setup(text: &str, file: &str) -> Result<Setup> {
     let pair = herringbone_geometry::from_case(text, file)?;
     let total_width = 2.0 * pair.face_width + pair.groove_width;
     let cfg = MultibodyConfig::from_case(
@@ -145,7 +157,7 @@ pub fn simulate(text: &str, file: &str, mut progress: impl FnMut(f64, f64)) -> R
     )?;
     let geom = MeshGeometry::from_pair(&pair);
     let jbt = geom.transverse_backlash_at(geom.center_distance);
-    let contact = ToothContact::new(
+    let mut contact = ToothContact::new(
         geom.clone(),
         cfg.impact,
         cfg.friction,
@@ -153,7 +165,6 @@ pub fn simulate(text: &str, file: &str, mut progress: impl FnMut(f64, f64)) -> R
         cfg.initial_backlash_fraction * jbt.max(0.0),
         cfg.half_stagger,
     );
-    let mut contact = contact;
     contact.edge_taper = cfg.edge_taper;
     let inertia = [pair.pinion.polar_inertia, pair.gear.polar_inertia];
     let mass = [pair.pinion.mass, pair.gear.mass];
@@ -161,13 +172,13 @@ pub fn simulate(text: &str, file: &str, mut progress: impl FnMut(f64, f64)) -> R
         herringbone_core::check(&format!("{name}.inertia_kg_m2"), inertia[i]).positive()?;
         herringbone_core::check(&format!("{name}.mass_kg"), mass[i]).positive()?;
     }
-    let mut model = Model::new(contact, &cfg, inertia, mass);
+    let model = Model::new(contact, &cfg, inertia, mass);
     let w_ref = match cfg.drive {
         Drive::Speed(r) => r.value,
         Drive::Torque(_) => pair.operating.pinion_speed,
     };
     let v_ref = w_ref * geom.pinion_base_radius;
-    let opts = BdfOptions {
+    let options = BdfOptions {
         rtol: cfg.error,
         atol: model.atol(cfg.error, v_ref, w_ref),
         max_step: cfg.max_step,
@@ -177,6 +188,27 @@ pub fn simulate(text: &str, file: &str, mut progress: impl FnMut(f64, f64)) -> R
         max_steps: 200 * cfg.output_steps as u64 + 100_000,
         ..Default::default()
     };
+    Ok(Setup {
+        pair,
+        config: cfg,
+        model,
+        options,
+        reference_speed: w_ref,
+        transverse_backlash: jbt,
+    })
+}
+
+/// Run the case. `progress(t)` is called as the integration passes output times.
+pub fn simulate(text: &str, file: &str, mut progress: impl FnMut(f64, f64)) -> Result<Simulation> {
+    let started = std::time::Instant::now();
+    let Setup {
+        pair,
+        config: cfg,
+        mut model,
+        options: opts,
+        reference_speed: w_ref,
+        transverse_backlash: jbt,
+    } = setup(text, file)?;
     let n = model.initial_state().len();
     let mut bdf = Bdf::new(n, opts)?;
     let n_out = cfg.output_steps;

@@ -378,15 +378,27 @@ impl Bdf {
     }
 
     /// Solve (LU) x = b in place.
+    ///
+    /// [`Bdf::factor`] swaps whole rows (the multipliers of earlier columns too, as
+    /// LAPACK's `getrf`), so the stored L belongs to the fully permuted matrix: all
+    /// interchanges are applied to b first (`laswp`), then L and U are solved. (Applying
+    /// each interchange just before its column's elimination is the LINPACK convention,
+    /// where earlier multipliers are not swapped; mixing the two gives a wrong solution
+    /// as soon as a later pivot moves a row with stored multipliers — which a system of
+    /// a few states never does, and the 14-state bushing model does at every contact.)
     fn solve_lu(lu: &[f64], piv: &[usize], n: usize, b: &mut [f64]) {
         for k in 0..n {
             let p = piv[k];
             if p != k {
                 b.swap(k, p);
             }
+        }
+        for k in 0..n {
             let bk = b[k];
-            for i in k + 1..n {
-                b[i] -= lu[i * n + k] * bk;
+            if bk != 0.0 {
+                for i in k + 1..n {
+                    b[i] -= lu[i * n + k] * bk;
+                }
             }
         }
         for k in (0..n).rev() {
@@ -1065,6 +1077,61 @@ mod tests {
             "period {period} vs {t_want}"
         );
         assert!(st.steps < 20_000, "{st:?}");
+    }
+
+    #[test]
+    fn lu_solve_is_exact_with_many_row_interchanges() {
+        // I − cJ for a badly row-scaled J (the structure of a stiff second-order system:
+        // position rows [I, −c I], velocity rows [−c K, I − c C]) needs a pivot swap in
+        // several columns; the solution must satisfy the system to round-off.
+        let n = 8;
+        let mut b = Bdf::new(n, BdfOptions::default()).unwrap();
+        let c = 7.8e-9;
+        let half = n / 2;
+        for i in 0..n {
+            for j in 0..n {
+                b.jac[i * n + j] = 0.0;
+            }
+        }
+        for i in 0..half {
+            b.jac[i * n + half + i] = 1.0;
+            for j in 0..half {
+                // K: diagonal 1.6e9, couplings of ±3e7 (a contact between the bodies).
+                let k = if i == j {
+                    -1.6e9
+                } else {
+                    3e7 * ((i + 2 * j) as f64).sin()
+                };
+                b.jac[(half + i) * n + j] = k;
+                b.jac[(half + i) * n + half + j] = if i == j { -3.2e4 } else { 0.0 };
+            }
+        }
+        assert!(b.factor(c));
+        let swaps = (0..n).filter(|&k| b.piv[k] != k).count();
+        assert!(
+            swaps >= 2,
+            "the test needs several interchanges, got {swaps}"
+        );
+        let x_true: Vec<f64> = (0..n).map(|i| 1e-12 * (1.0 + i as f64)).collect();
+        let mut rhs = vec![0.0; n];
+        for i in 0..n {
+            let mut s = x_true[i];
+            for j in 0..n {
+                s -= c * b.jac[i * n + j] * x_true[j];
+            }
+            rhs[i] = s;
+        }
+        let mut x = rhs.clone();
+        Bdf::solve_lu(&b.lu, &b.piv, n, &mut x);
+        for i in 0..n {
+            // Condition number of I − cJ here is ~1e2: 1e-12 relative is round-off.
+            assert!(
+                (x[i] - x_true[i]).abs() < 1e-12 * x_true[i].abs(),
+                "x[{i}] = {} vs {}",
+                x[i],
+                x_true[i]
+            );
+        }
     }
 
     #[test]
