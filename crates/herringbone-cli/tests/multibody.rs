@@ -197,6 +197,49 @@ fn bushing_support_runs_and_gives_bearing_forces() {
 }
 
 #[test]
+fn paper001_bushing_run_writes_bearing_forces_for_the_housing() {
+    // examples/paper001_multibody.toml: paper 001's 31/102 pair on bushings, 1000 rpm,
+    // 6000 N m, 0.2 s in 2000 steps (its §5.1); the housing response reads the CSV.
+    let dir = tempfile::tempdir().unwrap();
+    let case =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/paper001_multibody.toml");
+    let out = dir.path().join("out");
+    let v = json_of(
+        &bin()
+            .args([
+                "simulate",
+                case.to_str().unwrap(),
+                "--json",
+                "--out",
+                out.to_str().unwrap(),
+            ])
+            .output()
+            .unwrap(),
+    );
+    let f = |k: &str| v[k].as_f64().unwrap();
+    // f_m = z₁ n / 60 = 31 × 1000 / 60 (paper: 516 Hz).
+    assert!((f("mesh_frequency_hz") - 516.6667).abs() < 1e-3);
+    // Means over the paper's 0.04 s on against the helical-gear formulas at 6000 N m:
+    // F_t 23,040 N, F_n 27,822 N (1.5 %, the papers' criterion; the radial force
+    // grows with the working pressure angle of the 0.1 mm backlash, so it is not checked here).
+    for k in ["tangential", "normal", "axial_per_half"] {
+        let e = v["force_error_percent"][k].as_f64().unwrap();
+        assert!(e.abs() < 1.5, "{k}: {e} %");
+    }
+    // Symmetric bearings: each carries half the transverse mesh force on average.
+    let ft = v["theoretical_forces"]["tangential_n"].as_f64().unwrap();
+    let fr = v["theoretical_forces"]["radial_n"].as_f64().unwrap();
+    let want = 0.5 * ft.hypot(fr);
+    for k in ["pinion_a", "pinion_b", "gear_a", "gear_b"] {
+        let got = v["mean_bearing_force_n"][k].as_f64().unwrap();
+        assert!((got - want).abs() < 0.02 * want, "{k}: {got} vs {want}");
+    }
+    let csv = std::fs::read_to_string(out.join("bearing_forces.csv")).unwrap();
+    assert!(csv.starts_with("time_s,pinion_a_fx_n,pinion_a_fy_n,pinion_a_fz_n,pinion_b_fx_n"));
+    assert_eq!(csv.lines().count(), 2002);
+}
+
+#[test]
 fn backlash_study_full_runs() {
     // The papers' study: 0, 0.1, 0.2 mm, 0.5 s, 10,000 output steps each.
     let dir = tempfile::tempdir().unwrap();
