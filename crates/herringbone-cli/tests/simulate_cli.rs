@@ -233,3 +233,70 @@ fn six_dof_and_torsional_models_run() {
         assert!(v["rms_mesh_acceleration_m_s2"].as_f64().unwrap() > 0.0);
     }
 }
+
+#[test]
+fn right_half_keys_are_checked_and_com_axial_reported() {
+    let builtin = include_str!("../../../examples/paper000_marine_17x44.toml");
+    // A right-half Fourier table only with stiffness = "fourier".
+    expect_input_error(
+        &builtin.replace(
+            "fluctuation = 0.1",
+            "fluctuation = 0.1\nfourier_cos_right = [0.1]",
+        ),
+        "mesh.fourier_cos_right",
+    );
+    expect_input_error(
+        &builtin.replace(
+            "fluctuation = 0.1",
+            "fluctuation = 0.1\ntable_csv_right = \"k.csv\"",
+        ),
+        "mesh.table_csv_right",
+    );
+    // A stagger in [model] that contradicts the LTCA's [stiffness] stagger.
+    let ltca = include_str!("../../../examples/paper000_contact_ratio_330.toml");
+    expect_input_error(
+        &(ltca.replace(
+            "floating_pinion = true",
+            "floating_pinion = true\nstagger_fraction = 0.5",
+        ) + "\n[stiffness]\npositions = 16\nslices = 8\nstagger = 0.25\n"),
+        "model.stagger_fraction",
+    );
+    // Fourier right half: the halves differ, so the floating pinion moves axially
+    // as a whole; identical halves (the built-in case) leave it at rest exactly.
+    let four = builtin
+        .replace(
+            "stiffness = \"contact_ratio\"",
+            "stiffness = \"fourier\"\nfourier_cos = [0.1]\nfourier_cos_right = [0.1, 0.05]",
+        )
+        .replace("keep_cycles = 200", "keep_cycles = 20")
+        .replace("discard_cycles = 100", "discard_cycles = 20");
+    let dir = tempfile::tempdir().unwrap();
+    let run = |name: &str, text: &str| -> serde_json::Value {
+        let case = write_case(dir.path(), name, text);
+        let out = bin()
+            .args(["simulate", case.to_str().unwrap(), "--json"])
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let v = run("four.toml", &four);
+    let a = v["rms_pinion_axial_com_acceleration_m_s2"]
+        .as_f64()
+        .unwrap();
+    assert!(a > 1e-3, "{a}");
+    let same = run(
+        "same.toml",
+        &builtin
+            .replace("keep_cycles = 200", "keep_cycles = 20")
+            .replace("discard_cycles = 100", "discard_cycles = 20"),
+    );
+    assert_eq!(
+        same["rms_pinion_axial_com_acceleration_m_s2"].as_f64(),
+        Some(0.0)
+    );
+}

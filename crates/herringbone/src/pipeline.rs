@@ -36,6 +36,11 @@ pub struct SimulateOutcome {
 pub struct Summary {
     pub rms_mesh_acceleration_m_s2: f64,
     pub rms_axial_acceleration_m_s2: f64,
+    /// RMS of the floating pinion's axial rigid-body (centre-of-mass) acceleration
+    /// ½(z̈_p1 + z̈_p2) = −sin β (W₁ − W₂)/(2 m_p) (12-DOF without a pinion axial
+    /// bearing; the shaft coupling cancels). Zero for identical halves: only the
+    /// difference of the halves' mesh forces moves the pinion as a whole.
+    pub rms_pinion_axial_com_acceleration_m_s2: Option<f64>,
     pub peak_to_peak_mesh_acceleration_m_s2: f64,
     pub peak_to_peak_axial_acceleration_m_s2: f64,
     pub max_dynamic_mesh_force_n: f64,
@@ -114,6 +119,23 @@ fn external(
                 h.impact_velocity
             ));
         }
+        if let Some(g) = pair {
+            // The corner contact D → B₂ lasts, kinematically, the early gear rotation
+            // over the gear speed; the half-sine's t_c is the free linear-spring
+            // collision time. When t_c is far longer, the pulse outlasts the corner
+            // contact it models (see docs/validation.md, Table 3).
+            let w2 = g.operating.pinion_speed * g.pinion.base_radius / g.gear.base_radius;
+            let h = &ia.halves[0];
+            if w2 > 0.0 {
+                notes.push(format!(
+                    "impact stage, left half: corner contact D to B2 lasts {:.1} µs (early gear rotation {:.4} deg at {:.2} rad/s); the pulse's contact time is {:.1} µs",
+                    1e6 * h.corner.early_gear_rotation / w2,
+                    h.corner.early_gear_rotation.to_degrees(),
+                    w2,
+                    1e6 * h.pulse.duration
+                ));
+            }
+        }
         ext.impact = Some(pulses[0].clone());
         ext.impact_right = Some(pulses[1].clone());
         if ext.stagger.is_none() {
@@ -184,7 +206,7 @@ pub fn simulate(case: &Case) -> Result<SimulateOutcome> {
         None
     };
     let (ext, mut notes) = external(case, &dc, pair.as_ref())?;
-    let warnings = pair
+    let mut warnings = pair
         .as_ref()
         .map(|p| p.warnings.clone())
         .unwrap_or_default();
@@ -194,6 +216,11 @@ pub fn simulate(case: &Case) -> Result<SimulateOutcome> {
     }
     let f0 = p12.T_p / p12.R_p;
     if p12.impact.mean() >= f0 {
+        warnings.push(format!(
+            "the time-mean impact force {:.0} N exceeds the transmitted force {:.0} N per half: the mean mesh force of the run will be negative (back-side contact); see docs/validation.md, Paper 000 Table 3",
+            p12.impact.mean(),
+            f0
+        ));
         notes.push(format!(
             "the time-mean impact force {:.0} N exceeds the transmitted force {:.0} N per half: no loaded static equilibrium exists with it, so the run starts from the equilibrium under the torques alone",
             p12.impact.mean(),
@@ -202,8 +229,23 @@ pub fn simulate(case: &Case) -> Result<SimulateOutcome> {
     }
     match dc.kind {
         Kind::TwelveDof => {
+            let (sb, m_p, floating) = (
+                p12.beta_1_rad.sin(),
+                p12.m_p,
+                p12.k_pz == 0.0 && p12.c_pz == 0.0,
+            );
             let m = Model12::new(p12)?;
-            run_model(m, &dc, notes, warnings)
+            let mut out = run_model(m, &dc, notes, warnings)?;
+            if floating {
+                let f = &out.record.force;
+                let a: Vec<f64> = f[0]
+                    .iter()
+                    .zip(&f[1])
+                    .map(|(w1, w2)| -sb * (w1 - w2) / (2.0 * m_p))
+                    .collect();
+                out.summary.rms_pinion_axial_com_acceleration_m_s2 = Some(an::rms(&a));
+            }
+            Ok(out)
         }
         Kind::SixDof => {
             // Paper 001's model merges the halves: with a right table of its own the
@@ -295,6 +337,7 @@ fn summarize<M: GearModel>(m: &M, r: &Record, s: &RunSettings, tol: f64) -> Resu
     Ok(Summary {
         rms_mesh_acceleration_m_s2: an::rms(&r.mesh_acceleration),
         rms_axial_acceleration_m_s2: an::rms(&r.axial_acceleration),
+        rms_pinion_axial_com_acceleration_m_s2: None,
         peak_to_peak_mesh_acceleration_m_s2: an::peak_to_peak(&r.mesh_acceleration),
         peak_to_peak_axial_acceleration_m_s2: an::peak_to_peak(&r.axial_acceleration),
         max_dynamic_mesh_force_n: fmax,
@@ -344,6 +387,12 @@ impl SimulateOutcome {
             ("dte_peak_to_peak_um", s.dte_peak_to_peak_um),
         ] {
             m.insert(k.into(), num(k, v)?);
+        }
+        if let Some(v) = s.rms_pinion_axial_com_acceleration_m_s2 {
+            m.insert(
+                "rms_pinion_axial_com_acceleration_m_s2".into(),
+                num("rms_pinion_axial_com_acceleration_m_s2", v)?,
+            );
         }
         m.insert("rejected_steps".into(), json!(o.counters.rejected));
         m.insert("samples".into(), json!(o.record.time_s.len()));

@@ -57,6 +57,11 @@ fn text(o: &SimulateOutcome, case: &Case) -> String {
         "  RMS pinion axial acceleration                       {:.4} m/s²  (peak-to-peak {:.4})\n",
         s.rms_axial_acceleration_m_s2, s.peak_to_peak_axial_acceleration_m_s2
     ));
+    if let Some(a) = s.rms_pinion_axial_com_acceleration_m_s2 {
+        t.push_str(&format!(
+            "  RMS pinion axial rigid-body acceleration (½(z̈_p1 + z̈_p2), from W₁ − W₂) {a:.4} m/s²\n"
+        ));
+    }
     t.push_str(&format!(
         "  dynamic mesh force: max {:.1} N, mean {:.1} N, static {:.1} N, dynamic factor {:.3}\n",
         s.max_dynamic_mesh_force_n,
