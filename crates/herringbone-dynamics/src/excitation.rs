@@ -423,7 +423,6 @@ impl Pulse {
 
     /// Start and end of the pulse as phase fractions (`None` without a pulse):
     /// the instants where F_s has a kink or a jump.
-    #[allow(dead_code)]
     pub(crate) fn window(&self) -> Option<(f64, f64)> {
         (self.kind != PulseKind::None).then_some((0.0, self.wfrac))
     }

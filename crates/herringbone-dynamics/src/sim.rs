@@ -286,6 +286,7 @@ pub fn run_with<M: GearModel, K: Sink<M>>(
             let n_steps = (nd + nk) * n_per;
             let first = nd * n_per;
             let mut rk = Rk4::new(n);
+            rk.set_locate_switching(settings.locate_switching);
             // Samples fall on every `stride`-th step start from `first` on: a
             // running target instead of a division per step.
             let (mut next, mut j) = (first, 0usize);
@@ -312,6 +313,7 @@ pub fn run_with<M: GearModel, K: Sink<M>>(
                 Dp54Options {
                     rtol: *rtol,
                     atol,
+                    locate_switching: settings.locate_switching,
                     ..Default::default()
                 },
             )

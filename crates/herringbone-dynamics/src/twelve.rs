@@ -377,6 +377,48 @@ impl OdeSystem for Model12 {
             a[i] = (f[i] - c[i] * v[i] - k[i] * q[i] + g[i]) * inv[i];
         }
     }
+
+    fn switching_count(&self) -> usize {
+        4
+    }
+
+    /// Δ₁ − b, Δ₁ + b, Δ₂ − b, Δ₂ + b: the backlash boundaries where f(Δ) kinks
+    /// (contact loss and regain on the drive side, back-side contact).
+    fn switching(&self, _t: f64, y: &[f64], g: &mut [f64]) -> usize {
+        let p = &self.params;
+        let (cb, rp, rg, b) = (self.cb, p.R_p, p.R_g, p.half_backlash_m);
+        let q = &y[..12];
+        let d1 = cb * (q[0] - q[3] + rp * q[2] - rg * q[5]) + self.sb_delta * (q[1] - q[4]);
+        let d2 = cb * (q[6] - q[9] + rp * q[8] - rg * q[11]) - self.sb_delta * (q[7] - q[10]);
+        g[..4].copy_from_slice(&[d1 - b, d1 + b, d2 - b, d2 + b]);
+        4
+    }
+
+    /// The start and end of each half's impact pulse (phases 0 and w of the left
+    /// half, shifted by the stagger for the right). The kinks of the stiffness
+    /// table (its samples) are not events: linear interpolation between 256
+    /// samples makes them small and many.
+    fn next_time_event(&self, t: f64) -> f64 {
+        let tm = self.params.mesh_period_s;
+        let k = (t * self.inv_tm).floor();
+        let mut best = f64::INFINITY;
+        for (offset, pulse) in [(0.0, &self.pulse), (self.params.stagger, &self.pulse_right)] {
+            let Some((start, end)) = pulse.window() else {
+                continue;
+            };
+            // The right half's phase is t/T_m + stagger: its pulse starts when
+            // that phase is an integer, at t = (j − stagger) T_m.
+            for ph in [start - offset, end - offset] {
+                for j in [-1.0, 0.0, 1.0, 2.0] {
+                    let te = (k + j + ph) * tm;
+                    if te > t && te < best {
+                        best = te;
+                    }
+                }
+            }
+        }
+        best
+    }
 }
 
 impl GearModel for Model12 {

@@ -53,4 +53,28 @@ pub trait OdeSystem {
     fn jacobian(&mut self, _t: f64, _y: &[f64], _jac: &mut [f64]) -> bool {
         false
     }
+
+    /// Number of switching functions of [`OdeSystem::switching`] (0, the
+    /// default: none).
+    fn switching_count(&self) -> usize {
+        0
+    }
+
+    /// Write the switching functions g_j(t, y), j < [`OdeSystem::switching_count`],
+    /// into `g` and return how many were written. They are continuous functions
+    /// whose sign changes are the state events where the right-hand side has a
+    /// kink or a jump (a contact that closes or opens: g = Δ − b). With switching
+    /// location on, the integrators land a step on every sign change instead of
+    /// stepping across it. Default: none.
+    fn switching(&self, _t: f64, _y: &[f64], _g: &mut [f64]) -> usize {
+        0
+    }
+
+    /// The first instant strictly after `t` where the right-hand side is known to
+    /// change form in time alone (an excitation pulse starting or ending), or ∞
+    /// (the default: none). With switching location on, steps are clamped to
+    /// land on these instants.
+    fn next_time_event(&self, _t: f64) -> f64 {
+        f64::INFINITY
+    }
 }

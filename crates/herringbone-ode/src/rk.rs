@@ -31,6 +31,146 @@ pub struct Rk4 {
     k3: Vec<f64>,
     k4: Vec<f64>,
     yt: Vec<f64>,
+    /// Land steps on switching instants ([`Rk4::set_locate_switching`]).
+    locate: bool,
+    ev: EventWork,
+}
+
+/// Buffers of switching location (sized at the start of a run, reused after).
+#[derive(Debug, Clone, Default)]
+struct EventWork {
+    /// Switching functions at the start and end of the step, and a trial point.
+    g_a: Vec<f64>,
+    g_b: Vec<f64>,
+    g_t: Vec<f64>,
+    /// State at the step start, f at the step end, an interpolated state.
+    y_a: Vec<f64>,
+    f_b: Vec<f64>,
+    y_t: Vec<f64>,
+}
+
+impl EventWork {
+    fn size(&mut self, n: usize, ng: usize) {
+        for v in [&mut self.g_a, &mut self.g_b, &mut self.g_t] {
+            v.resize(ng, 0.0);
+        }
+        for v in [&mut self.y_a, &mut self.f_b, &mut self.y_t] {
+            v.resize(n, 0.0);
+        }
+    }
+}
+
+/// Steps through at most this many located switching instants per step of the
+/// grid (RK4) or per accepted step (DP54) before accepting a crossing: a guard
+/// against chattering switching functions.
+const MAX_SPLITS: u32 = 16;
+
+/// Width of the bracket a located switching instant is narrowed to: 1e-12
+/// relative to the time (and at least to the step), about 4500 ulp — far below
+/// any step, far above rounding.
+fn event_tolerance(t: f64, h: f64) -> f64 {
+    1e-12 * t.abs().max(h.abs())
+}
+
+/// Whether g is on the positive side (zero counts as non-positive, so a root
+/// exactly at a step end is crossed once, not twice).
+#[inline(always)]
+fn side(g: f64) -> bool {
+    g > 0.0
+}
+
+/// The earliest sign change of the switching functions between `g_a` (at `a`) and
+/// `g_b` (at `b`), located on the interpolant `interp(t, y)` by the Illinois
+/// variant of regula falsi (Dowell & Jarratt 1971) to [`event_tolerance`].
+/// Returns the right end of the final bracket: a point already on the far side,
+/// so the step that lands there has crossed and the next one does not see the
+/// crossing again. `None` if no function changes sign.
+#[allow(clippy::too_many_arguments)]
+fn locate_first<S: OdeSystem + ?Sized>(
+    sys: &S,
+    a: f64,
+    b: f64,
+    g_a: &[f64],
+    g_b: &[f64],
+    g_t: &mut [f64],
+    y_t: &mut [f64],
+    mut interp: impl FnMut(f64, &mut [f64]),
+) -> Option<f64> {
+    let tol = event_tolerance(a, b - a);
+    let mut best: Option<f64> = None;
+    for j in 0..g_a.len() {
+        if side(g_a[j]) == side(g_b[j]) {
+            continue;
+        }
+        let (mut lo, mut hi) = (a, best.unwrap_or(b));
+        let (mut f_lo, mut f_hi) = (g_a[j], g_b[j]);
+        if let Some(bt) = best {
+            // Only an earlier root can matter: is there a sign change before bt?
+            interp(bt, y_t);
+            sys.switching(bt, y_t, g_t);
+            if side(g_t[j]) == side(g_a[j]) {
+                continue;
+            }
+            f_hi = g_t[j];
+            hi = bt;
+        }
+        let mut last = 0i8;
+        for _ in 0..200 {
+            if hi - lo <= tol {
+                break;
+            }
+            let mut t = hi - f_hi * (hi - lo) / (f_hi - f_lo);
+            if !(t > lo && t < hi) {
+                t = 0.5 * (lo + hi);
+            }
+            interp(t, y_t);
+            sys.switching(t, y_t, g_t);
+            let ft = g_t[j];
+            if side(ft) == side(f_hi) {
+                hi = t;
+                f_hi = ft;
+                if last == -1 {
+                    f_lo *= 0.5;
+                }
+                last = -1;
+            } else {
+                lo = t;
+                f_lo = ft;
+                if last == 1 {
+                    f_hi *= 0.5;
+                }
+                last = 1;
+            }
+        }
+        best = Some(hi);
+    }
+    best
+}
+
+/// Cubic Hermite interpolation of a step from (y_a, f_a) at `a` to (y_b, f_b) at
+/// `a + h`: order 3 (local error O(h⁴)), RK4's own accuracy is not needed for
+/// locating (the step is redone to the located instant).
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn hermite(
+    a: f64,
+    h: f64,
+    y_a: &[f64],
+    f_a: &[f64],
+    y_b: &[f64],
+    f_b: &[f64],
+    t: f64,
+    out: &mut [f64],
+) {
+    let th = (t - a) / h;
+    let (t2, t3) = (th * th, th * th * th);
+    let h00 = 2.0 * t3 - 3.0 * t2 + 1.0;
+    let h10 = (t3 - 2.0 * t2 + th) * h;
+    let h01 = -2.0 * t3 + 3.0 * t2;
+    let h11 = (t3 - t2) * h;
+    for i in 0..out.len() {
+        out[i] = h00 * y_a[i] + h10 * f_a[i] + h01 * y_b[i] + h11 * f_b[i];
+    }
 }
 
 impl Rk4 {
@@ -43,7 +183,18 @@ impl Rk4 {
             k3: vec![0.0; dim],
             k4: vec![0.0; dim],
             yt: vec![0.0; dim],
+            locate: false,
+            ev: EventWork::default(),
         }
+    }
+
+    /// Land steps on the system's switching instants
+    /// ([`OdeSystem::next_time_event`] and the sign changes of
+    /// [`OdeSystem::switching`]) instead of stepping across them: a grid step
+    /// containing such an instant is split there (the grid itself, and with it
+    /// the observation times, is kept). Off by default.
+    pub fn set_locate_switching(&mut self, on: bool) {
+        self.locate = on;
     }
 
     /// f(t, y) at the start of the last step (its stage 1).
@@ -109,6 +260,13 @@ impl Rk4 {
                 format!("RK4: step size h = {h} must be finite and > 0"),
             ));
         }
+        if self.locate && (sys.switching_count() > 0 || sys.next_time_event(t0).is_finite()) {
+            self.ev.size(self.n, sys.switching_count());
+            return crate::with_native_isa(
+                #[inline(always)]
+                || self.run_events(sys, t0, h, n_steps, y, &mut observe),
+            );
+        }
         crate::with_native_isa(
             #[inline(always)]
             || self.run_plain(sys, t0, h, n_steps, y, &mut observe),
@@ -116,6 +274,7 @@ impl Rk4 {
         Ok(Rk4Stats {
             steps: n_steps,
             rhs_evaluations: 4 * n_steps,
+            ..Default::default()
         })
     }
 }
@@ -203,13 +362,135 @@ fn lincomb<const M: usize>(out: &mut [f64], y: &[f64], h: f64, a: &[f64; M], k: 
     }
 }
 
+impl Rk4 {
+    /// The fixed-step loop with switching location: each grid step
+    /// [t_k, t_k+1] is cut at the time events inside it and at the located sign
+    /// changes of the switching functions (found on the cubic Hermite
+    /// interpolant of the crossing step, which is then redone up to the
+    /// instant), so that no RK4 step straddles a kink of the right-hand side.
+    #[inline(always)]
+    fn run_events<S, F>(
+        &mut self,
+        sys: &mut S,
+        t0: f64,
+        h: f64,
+        n_steps: u64,
+        y: &mut [f64],
+        observe: &mut F,
+    ) -> Result<Rk4Stats>
+    where
+        S: OdeSystem + ?Sized,
+        F: FnMut(&mut S, u64, f64, &[f64], &[f64]),
+    {
+        let n = self.n;
+        let ng = sys.switching_count();
+        let mut stats = Rk4Stats {
+            steps: n_steps,
+            ..Default::default()
+        };
+        if ng > 0 {
+            sys.switching(t0, y, &mut self.ev.g_a);
+        }
+        for k in 0..n_steps {
+            let t = t0 + k as f64 * h;
+            let t_next = t0 + (k + 1) as f64 * h;
+            sys.rhs(t, y, &mut self.k1[..n]);
+            stats.rhs_evaluations += 1;
+            observe(sys, k, t, y, &self.k1[..n]);
+            let mut a = t;
+            let mut splits = 0u32;
+            loop {
+                let tol = event_tolerance(a, h);
+                let mut b = t_next;
+                let mut te = sys.next_time_event(a);
+                if te <= a + tol {
+                    // Just landed on it (or within the tolerance): the next one.
+                    te = sys.next_time_event(te);
+                }
+                if te < t_next - tol {
+                    b = te;
+                }
+                if ng > 0 {
+                    self.ev.y_a.copy_from_slice(&y[..n]);
+                }
+                self.finish_step(sys, a, b - a, y);
+                stats.rhs_evaluations += 3;
+                if ng > 0 {
+                    let ev = &mut self.ev;
+                    sys.switching(b, y, &mut ev.g_b);
+                    if (0..ng).any(|j| side(ev.g_a[j]) != side(ev.g_b[j])) && splits < MAX_SPLITS {
+                        sys.rhs(b, y, &mut ev.f_b);
+                        stats.rhs_evaluations += 1;
+                        let (y_a, f_a, y_b, f_b) = (&ev.y_a, &self.k1[..n], &y[..n], &ev.f_b);
+                        let root = locate_first(
+                            sys,
+                            a,
+                            b,
+                            &ev.g_a,
+                            &ev.g_b,
+                            &mut ev.g_t,
+                            &mut ev.y_t,
+                            |tt, out| hermite(a, b - a, y_a, f_a, y_b, f_b, tt, out),
+                        );
+                        // A root at the very start is landed on too (a tiny
+                        // step): the state must be on the far side before a
+                        // stage is evaluated there, or a right-hand side that
+                        // jumps at the switch takes its first stage from the
+                        // old branch for the whole step.
+                        if let Some(r) = root.filter(|&r| r > a && b - r > tol) {
+                            // Redo the step up to the instant, then go on from there.
+                            y[..n].copy_from_slice(&self.ev.y_a);
+                            self.finish_step(sys, a, r - a, y);
+                            stats.rhs_evaluations += 3;
+                            stats.events += 1;
+                            splits += 1;
+                            a = r;
+                            sys.switching(a, y, &mut self.ev.g_a);
+                            sys.rhs(a, y, &mut self.k1[..n]);
+                            stats.rhs_evaluations += 1;
+                            continue;
+                        }
+                    }
+                    std::mem::swap(&mut self.ev.g_a, &mut self.ev.g_b);
+                }
+                if b >= t_next {
+                    break;
+                }
+                // Landed on a time event inside the grid step.
+                stats.events += 1;
+                a = b;
+                sys.rhs(a, y, &mut self.k1[..n]);
+                stats.rhs_evaluations += 1;
+            }
+            if k & 63 == 63 && !all_finite(y) {
+                return Err(Error::solver(
+                    t_next,
+                    y,
+                    "RK4: state became non-finite (step too large for the system's stiffness?)",
+                ));
+            }
+        }
+        if !all_finite(y) {
+            return Err(Error::solver(
+                t0 + n_steps as f64 * h,
+                y,
+                "RK4: state became non-finite",
+            ));
+        }
+        Ok(stats)
+    }
+}
+
 /// Counters of a fixed-step run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Rk4Stats {
-    /// Steps taken.
+    /// Steps of the grid taken.
     pub steps: u64,
     /// Right-hand-side evaluations by the integrator.
     pub rhs_evaluations: u64,
+    /// Landings on switching instants (time events, located sign changes and
+    /// their refinements; 0 unless switching location is on).
+    pub events: u64,
 }
 
 fn check_dims(sys: usize, ws: usize, y: usize) -> Result<()> {
@@ -323,6 +604,11 @@ pub struct Dp54Options {
     pub first_step: Option<f64>,
     /// Give up after this many attempted steps.
     pub max_steps: u64,
+    /// Land steps on the system's switching instants: steps are clamped to
+    /// [`OdeSystem::next_time_event`], and an accepted step across a sign change
+    /// of [`OdeSystem::switching`] is located on its dense output and redone up
+    /// to the instant. Off by default (SciPy's behaviour).
+    pub locate_switching: bool,
 }
 
 impl Default for Dp54Options {
@@ -333,6 +619,7 @@ impl Default for Dp54Options {
             max_step: f64::INFINITY,
             first_step: None,
             max_steps: u64::MAX,
+            locate_switching: false,
         }
     }
 }
@@ -347,6 +634,12 @@ pub struct Dp54Stats {
     /// Right-hand-side evaluations made by the integrator (initial derivative,
     /// initial-step probe and 6 per attempt), not counting any the caller makes.
     pub rhs_evaluations: u64,
+    /// Landings on switching instants (time events, located sign changes and
+    /// their refinements; 0 unless switching location is on).
+    pub events: u64,
+    /// Accepted attempts discarded because they crossed a switching instant
+    /// (redone up to it; not in `accepted` or `rejected`).
+    pub redone: u64,
 }
 
 impl Dp54Stats {
@@ -383,6 +676,8 @@ pub struct Dp54 {
     h_abs: f64,
     t_end: f64,
     stats: Dp54Stats,
+    /// Switching location: g at the current point, at the trial end, scratch.
+    ev: EventWork,
 }
 
 impl Dp54 {
@@ -420,6 +715,7 @@ impl Dp54 {
             h_abs: 0.0,
             t_end: 0.0,
             stats: Dp54Stats::default(),
+            ev: EventWork::default(),
         })
     }
 
@@ -532,7 +828,26 @@ impl Dp54 {
             }
         };
         self.h_abs = self.h_abs.min(self.opts.max_step);
+        if self.opts.locate_switching {
+            let ng = sys.switching_count();
+            self.ev.size(n, ng);
+            if ng > 0 {
+                sys.switching(t0, &self.y, &mut self.ev.g_a);
+            }
+        }
         Ok(())
+    }
+
+    /// The next time event after `t` (skipping one within the tolerance of `t`,
+    /// which is the one just landed on).
+    #[inline]
+    fn next_time_event<S: OdeSystem + ?Sized>(sys: &S, t: f64, h: f64) -> f64 {
+        let te = sys.next_time_event(t);
+        if te <= t + event_tolerance(t, h) {
+            sys.next_time_event(te)
+        } else {
+            te
+        }
     }
 
     /// Take one accepted step (retrying with smaller steps as needed). Fails if the
@@ -558,6 +873,19 @@ impl Dp54 {
         let min_step = 10.0 * (next_up(t) - t);
         let mut h_abs = self.h_abs.min(max_step);
         let mut rejected = false;
+        let locate = self.opts.locate_switching;
+        let ng = if locate { self.ev.g_a.len() } else { 0 };
+        let t_event = if locate {
+            Self::next_time_event(sys, t, h_abs)
+        } else {
+            f64::INFINITY
+        };
+        let mut splits = 0u32;
+        // The step-size proposal of a step that was redone up to a switching
+        // instant: the landing step is short by construction, its own proposal
+        // would throttle the steps after the instant.
+        let mut proposal_before = 0.0f64;
+        let mut landing = false;
         loop {
             if h_abs < min_step {
                 return Err(Error::solver(
@@ -577,6 +905,11 @@ impl Dp54 {
             if t_new > self.t_end {
                 t_new = self.t_end;
             }
+            let mut at_time_event = false;
+            if t_new >= t_event {
+                t_new = t_event;
+                at_time_event = true;
+            }
             let h = t_new - t;
             h_abs = h;
             let err = self.attempt(sys, t, h, rtol);
@@ -590,7 +923,39 @@ impl Dp54 {
                 if rejected {
                     factor = factor.min(1.0);
                 }
-                self.h_abs = h_abs * factor;
+                if ng > 0 {
+                    let ev = &mut self.ev;
+                    sys.switching(t_new, &self.y_new, &mut ev.g_b);
+                    if splits < MAX_SPLITS && (0..ng).any(|j| side(ev.g_a[j]) != side(ev.g_b[j])) {
+                        let (y0, k) = (&self.y[..n], &self.k[..7 * n]);
+                        let root = locate_first(
+                            sys,
+                            t,
+                            t_new,
+                            &ev.g_a,
+                            &ev.g_b,
+                            &mut ev.g_t,
+                            &mut ev.y_t,
+                            |tt, out| dense_raw(n, y0, k, t, h, tt, out),
+                        );
+                        let tol = event_tolerance(t, h);
+                        // A root at the very start is landed on too (see RK4).
+                        if let Some(r) = root.filter(|&r| r > t && t_new - r > tol) {
+                            // Redo the step up to the located instant.
+                            proposal_before = proposal_before.max(h_abs * factor);
+                            h_abs = r - t;
+                            landing = true;
+                            splits += 1;
+                            self.stats.redone += 1;
+                            continue;
+                        }
+                    }
+                    std::mem::swap(&mut ev.g_a, &mut ev.g_b);
+                }
+                if landing || at_time_event {
+                    self.stats.events += 1;
+                }
+                self.h_abs = (h_abs * factor).max(proposal_before);
                 self.h = h;
                 self.t_old = t;
                 self.t = t_new;
@@ -610,6 +975,7 @@ impl Dp54 {
                 MIN_FACTOR.max(f)
             };
             rejected = true;
+            landing = false;
             self.stats.rejected += 1;
         }
     }
@@ -678,26 +1044,31 @@ impl Dp54 {
     /// next [`Dp54::step`].
     #[inline(always)]
     pub fn dense(&self, t: f64, out: &mut [f64]) {
-        let n = self.n;
-        let h = self.h;
-        let x = (t - self.t_old) / h;
-        let mut w = [0.0; 7];
-        for (l, wl) in w.iter_mut().enumerate() {
-            let p = &P[l];
-            *wl = x * (p[0] + x * (p[1] + x * (p[2] + x * p[3])));
-        }
-        let k = &self.k[..7 * n];
-        let kl = |l: usize| &k[l * n..(l + 1) * n];
-        // w[1] multiplies K[1], whose row of P is zero: skipped, as SciPy's
-        // product with a zero row adds nothing.
-        lincomb(
-            &mut out[..n],
-            &self.y_old[..n],
-            h,
-            &[w[0], w[2], w[3], w[4], w[5], w[6]],
-            [kl(0), kl(2), kl(3), kl(4), kl(5), kl(6)],
-        );
+        dense_raw(self.n, &self.y_old, &self.k, self.t_old, self.h, t, out);
     }
+}
+
+/// SciPy's quartic interpolant of the step of size `h` from (t0, y0) with the
+/// stages `k` (row-major 7 × n), at `t`.
+#[inline(always)]
+fn dense_raw(n: usize, y0: &[f64], k: &[f64], t0: f64, h: f64, t: f64, out: &mut [f64]) {
+    let x = (t - t0) / h;
+    let mut w = [0.0; 7];
+    for (l, wl) in w.iter_mut().enumerate() {
+        let p = &P[l];
+        *wl = x * (p[0] + x * (p[1] + x * (p[2] + x * p[3])));
+    }
+    let k = &k[..7 * n];
+    let kl = |l: usize| &k[l * n..(l + 1) * n];
+    // w[1] multiplies K[1], whose row of P is zero: skipped, as SciPy's
+    // product with a zero row adds nothing.
+    lincomb(
+        &mut out[..n],
+        &y0[..n],
+        h,
+        &[w[0], w[2], w[3], w[4], w[5], w[6]],
+        [kl(0), kl(2), kl(3), kl(4), kl(5), kl(6)],
+    );
 }
 
 /// The next representable f64 above `x` (numpy's nextafter(x, inf)).

@@ -76,6 +76,7 @@ fn dp54_fixed_final<S: OdeSystem>(sys: &mut S, y0: &[f64], t_end: f64, n: u64) -
         max_step: h,
         first_step: Some(h),
         max_steps: 10 * n,
+        locate_switching: false,
     };
     let mut s = Dp54::new(y0.len(), opts).unwrap();
     s.init(sys, 0.0, y0, t_end).unwrap();
@@ -140,6 +141,7 @@ fn dense_output_is_fourth_order_inside_steps() {
             max_step: h,
             first_step: Some(h),
             max_steps: 10 * n,
+            locate_switching: false,
         };
         let mut s = Dp54::new(1, opts).unwrap();
         let samples: Vec<f64> = (0..n).map(|k| (k as f64 + 0.37) * h).collect();
@@ -325,4 +327,260 @@ fn bad_tolerance_vector_is_an_input_error() {
     )
     .unwrap_err();
     assert!(e.to_string().contains("rtol"));
+}
+
+// ---------------------------------------------------------------------------
+// Switching location
+
+/// A mass between two springs with a gap: x'' = −ω² f(x) with the dead zone
+/// f(x) = x − s (x > s), 0 (|x| ≤ s), x + s (x < −s) — the backlash law of the
+/// gear models, piecewise linear. The right-hand side is continuous but kinks at
+/// |x| = s, so v' = −ω² f(x(t)) has a slope jump there and a step across the
+/// switching instant commits an O(h²) error in v (the stage quadrature of a
+/// kinked integrand). Switching functions x − s and x + s.
+struct GapOscillator {
+    w: f64,
+    gap: f64,
+}
+
+impl GapOscillator {
+    const V0: f64 = 1.0;
+
+    /// Exact state at t from x(0) = 0, x'(0) = V0: free flights across the gap
+    /// at ±V0 (2s/V0), and contact half-waves u = x ∓ s = (v/ω) sin ωτ lasting
+    /// π/ω that send the mass back at −v. Period T = 4s/V0 + 2π/ω.
+    fn exact(&self, t: f64) -> [f64; 2] {
+        let tc = std::f64::consts::PI / self.w;
+        let (mut x, mut v, mut left) = (0.0, Self::V0, t);
+        loop {
+            let wall = self.gap * v.signum();
+            let tf = (wall - x) / v;
+            if left <= tf {
+                return [x + v * left, v];
+            }
+            left -= tf;
+            if left <= tc {
+                let (sn, cs) = (self.w * left).sin_cos();
+                return [wall + v / self.w * sn, v * cs];
+            }
+            left -= tc;
+            x = wall;
+            v = -v;
+        }
+    }
+
+    fn period(&self) -> f64 {
+        4.0 * self.gap / Self::V0 + 2.0 * std::f64::consts::PI / self.w
+    }
+}
+
+impl OdeSystem for GapOscillator {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn rhs(&mut self, _t: f64, y: &[f64], d: &mut [f64]) {
+        d[0] = y[1];
+        let x = y[0];
+        let f = if x > self.gap {
+            x - self.gap
+        } else if x < -self.gap {
+            x + self.gap
+        } else {
+            0.0
+        };
+        d[1] = -self.w * self.w * f;
+    }
+    fn switching_count(&self) -> usize {
+        2
+    }
+    fn switching(&self, _t: f64, y: &[f64], g: &mut [f64]) -> usize {
+        g[0] = y[0] - self.gap;
+        g[1] = y[0] + self.gap;
+        2
+    }
+}
+
+const GAP: GapOscillator = GapOscillator { w: 10.0, gap: 0.5 };
+/// Covers 1.4 periods (T = 2 + 0.2π = 2.63 s; switching instants at 0.5,
+/// 0.81, 1.81, 2.13, 3.13 s), ending in contact, off the grids below.
+const GAP_T_END: f64 = 3.3;
+
+fn rk4_gap(n: u64, locate: bool) -> (f64, u64) {
+    let mut sys = GAP;
+    let mut y = vec![0.0, GapOscillator::V0];
+    let mut m = Rk4::new(2);
+    m.set_locate_switching(locate);
+    let st = m
+        .integrate(
+            &mut sys,
+            0.0,
+            GAP_T_END / n as f64,
+            n,
+            &mut y,
+            |_, _, _, _, _| {},
+        )
+        .unwrap();
+    let ex = GAP.exact(GAP_T_END);
+    ((y[0] - ex[0]).abs().max((y[1] - ex[1]).abs()), st.events)
+}
+
+fn dp54_fixed_gap(n: u64, locate: bool) -> (f64, u64) {
+    let h = GAP_T_END / n as f64;
+    let mut sys = GAP;
+    let mut s = Dp54::new(
+        2,
+        Dp54Options {
+            rtol: 1e12,
+            atol: vec![1e12],
+            max_step: h,
+            first_step: Some(h),
+            max_steps: 100 * n,
+            locate_switching: locate,
+        },
+    )
+    .unwrap();
+    s.init(&mut sys, 0.0, &[0.0, GapOscillator::V0], GAP_T_END)
+        .unwrap();
+    while s.t() < GAP_T_END {
+        s.step(&mut sys).unwrap();
+    }
+    let ex = GAP.exact(GAP_T_END);
+    let y = s.y();
+    (
+        (y[0] - ex[0]).abs().max((y[1] - ex[1]).abs()),
+        s.stats().events,
+    )
+}
+
+/// Least-squares slope of log(error) against log(n): the observed order.
+fn fitted_order(ns: &[u64], errs: &[f64]) -> f64 {
+    let xs: Vec<f64> = ns.iter().map(|&n| (n as f64).ln()).collect();
+    let ys: Vec<f64> = errs.iter().map(|e| e.ln()).collect();
+    let (mx, my) = (
+        xs.iter().sum::<f64>() / xs.len() as f64,
+        ys.iter().sum::<f64>() / ys.len() as f64,
+    );
+    let sxy: f64 = xs.iter().zip(&ys).map(|(x, y)| (x - mx) * (y - my)).sum();
+    let sxx: f64 = xs.iter().map(|x| (x - mx) * (x - mx)).sum();
+    -sxy / sxx
+}
+
+#[test]
+fn gap_oscillator_closed_form_is_periodic_and_continuous() {
+    let o = GAP;
+    let t = o.period();
+    for s in [0.1, 0.7, 1.3] {
+        let (a, b) = (o.exact(s), o.exact(s + t));
+        assert!((a[0] - b[0]).abs() < 1e-12 && (a[1] - b[1]).abs() < 1e-12);
+    }
+    // Continuous through the end of the first contact (t = 0.5 + π/ω).
+    let te = 0.5 + std::f64::consts::PI / o.w;
+    let (a, b) = (o.exact(te - 1e-9), o.exact(te + 1e-9));
+    assert!((a[0] - b[0]).abs() < 1e-8 && (a[1] - b[1]).abs() < 1e-7);
+}
+
+#[test]
+fn rk4_recovers_order_4_across_backlash_with_switching_location() {
+    let ns = [200u64, 400, 800, 1600];
+    let (on, off): (Vec<_>, Vec<_>) = ns
+        .iter()
+        .map(|&n| (rk4_gap(n, true), rk4_gap(n, false)))
+        .unzip();
+    let e_on: Vec<f64> = on.iter().map(|r| r.0).collect();
+    let e_off: Vec<f64> = off.iter().map(|r| r.0).collect();
+    let (p_on, p_off) = (fitted_order(&ns, &e_on), fitted_order(&ns, &e_off));
+    // Located: every step within one linear piece, RK4's order 4 (3.6 for the
+    // pre-asymptotic coarse end of the fit). Stepped across: each of the five
+    // crossings leaves an O(h²) error, order ≈ 2 (2.6: margin for the scatter of
+    // where the crossings fall inside their steps).
+    assert!(p_on > 3.6, "located: order {p_on}, errors {e_on:?}");
+    assert!(
+        p_off < 2.6,
+        "stepped across: order {p_off}, errors {e_off:?}"
+    );
+    assert!(on.iter().all(|r| r.1 >= 5), "{on:?}");
+    assert!(e_on[3] < 1e-3 * e_off[3], "{e_on:?} vs {e_off:?}");
+}
+
+#[test]
+fn dp54_recovers_order_5_across_backlash_with_switching_location() {
+    let ns = [100u64, 200, 400, 800];
+    let (on, off): (Vec<_>, Vec<_>) = ns
+        .iter()
+        .map(|&n| (dp54_fixed_gap(n, true), dp54_fixed_gap(n, false)))
+        .unzip();
+    let e_on: Vec<f64> = on.iter().map(|r| r.0).collect();
+    let e_off: Vec<f64> = off.iter().map(|r| r.0).collect();
+    let (p_on, p_off) = (fitted_order(&ns, &e_on), fitted_order(&ns, &e_off));
+    // Located: order 5 of the propagated solution (4.5 for the coarse end);
+    // stepped across: ≈ 2, as RK4.
+    assert!(p_on > 4.5, "located: order {p_on}, errors {e_on:?}");
+    assert!(
+        p_off < 2.6,
+        "stepped across: order {p_off}, errors {e_off:?}"
+    );
+    assert!(on.iter().all(|r| r.1 >= 5), "{on:?}");
+}
+
+/// y' = max(0, t − t_s): a kink in time at t_s, announced as a time event.
+/// y(t) = (t − t_s)²/2 after it — a polynomial both RK4 and DP54 integrate
+/// exactly on steps that do not straddle t_s.
+struct Ramp {
+    ts: f64,
+}
+impl OdeSystem for Ramp {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn rhs(&mut self, t: f64, _y: &[f64], d: &mut [f64]) {
+        d[0] = (t - self.ts).max(0.0);
+    }
+    fn next_time_event(&self, t: f64) -> f64 {
+        if t < self.ts {
+            self.ts
+        } else {
+            f64::INFINITY
+        }
+    }
+}
+
+#[test]
+fn steps_land_on_time_events() {
+    let ts = 0.3141592653589793;
+    let exact = (1.0 - ts) * (1.0 - ts) / 2.0;
+    for locate in [true, false] {
+        let mut y = vec![0.0];
+        let mut m = Rk4::new(1);
+        m.set_locate_switching(locate);
+        let st = m
+            .integrate(&mut Ramp { ts }, 0.0, 0.1, 10, &mut y, |_, _, _, _, _| {})
+            .unwrap();
+        let e_rk4 = (y[0] - exact).abs();
+        let mut s = Dp54::new(
+            1,
+            Dp54Options {
+                rtol: 1e12,
+                atol: vec![1e12],
+                max_step: 0.1,
+                first_step: Some(0.1),
+                locate_switching: locate,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        s.init(&mut Ramp { ts }, 0.0, &[0.0], 1.0).unwrap();
+        while s.t() < 1.0 {
+            s.step(&mut Ramp { ts }).unwrap();
+        }
+        let e_dp = (s.y()[0] - exact).abs();
+        if locate {
+            // Exact up to rounding (a few ulp of 0.24).
+            assert!(e_rk4 < 1e-15 && e_dp < 1e-15, "{e_rk4} {e_dp}");
+            assert_eq!(st.events, 1);
+            assert_eq!(s.stats().events, 1);
+        } else {
+            // The straddling step errs by O(h³) ~ 1e-4 here.
+            assert!(e_rk4 > 1e-7 && e_dp > 1e-7, "{e_rk4} {e_dp}");
+        }
+    }
 }
