@@ -437,7 +437,8 @@ impl Rk4 {
                         // stage is evaluated there, or a right-hand side that
                         // jumps at the switch takes its first stage from the
                         // old branch for the whole step.
-                        if let Some(r) = root.filter(|&r| r > a && b - r > tol) {
+                        let min_step = 10.0 * (next_up(a) - a);
+                        if let Some(r) = root.filter(|&r| r - a > min_step && b - r > tol) {
                             // Redo the step up to the instant, then go on from there.
                             y[..n].copy_from_slice(&self.ev.y_a);
                             self.finish_step(sys, a, r - a, y);
@@ -940,7 +941,8 @@ impl Dp54 {
                         );
                         let tol = event_tolerance(t, h);
                         // A root at the very start is landed on too (see RK4).
-                        if let Some(r) = root.filter(|&r| r > t && t_new - r > tol) {
+                        if let Some(r) = root.filter(|&r| r - t > 2.0 * min_step && t_new - r > tol)
+                        {
                             // Redo the step up to the located instant.
                             proposal_before = proposal_before.max(h_abs * factor);
                             h_abs = r - t;
