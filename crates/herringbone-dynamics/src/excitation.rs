@@ -427,6 +427,26 @@ impl Pulse {
         (self.kind != PulseKind::None).then_some((0.0, self.wfrac))
     }
 
+    /// The first start or end of this pulse strictly after `t`, for a mesh period
+    /// `tm` and a phase offset (the pulse starts where t/T_m + offset is an
+    /// integer); ∞ without a pulse.
+    pub(crate) fn next_edge(&self, t: f64, tm: f64, offset: f64) -> f64 {
+        let Some((start, end)) = self.window() else {
+            return f64::INFINITY;
+        };
+        let k = (t / tm).floor();
+        let mut best = f64::INFINITY;
+        for ph in [start - offset, end - offset] {
+            for j in [-1.0, 0.0, 1.0, 2.0] {
+                let te = (k + j + ph) * tm;
+                if te > t && te < best {
+                    best = te;
+                }
+            }
+        }
+        best
+    }
+
     #[inline(always)]
     pub(crate) fn at(&self, fr: f64) -> f64 {
         if fr < self.wfrac {

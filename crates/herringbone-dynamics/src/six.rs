@@ -248,6 +248,23 @@ impl OdeSystem for Model6 {
             dy[6 + i] = (ext[i] - cv - self.k_diag[i] * q[i]) * self.inv_m[i];
         }
     }
+
+    // Switching location (run.locate_switching): the backlash boundaries
+    // Δ_t = ±b_t and the impact pulse's start and end. The friction sign change
+    // at the pitch point is not located.
+    fn switching_count(&self) -> usize {
+        2
+    }
+    fn switching(&self, t: f64, y: &[f64], g: &mut [f64]) -> usize {
+        let p = &self.half;
+        let d = y[1] - y[4] + p.R_p * y[2] - p.R_g * y[5] - self.te(t).0;
+        g[0] = d - self.b_t;
+        g[1] = d + self.b_t;
+        2
+    }
+    fn next_time_event(&self, t: f64) -> f64 {
+        self.pulse.next_edge(t, self.half.mesh_period_s, 0.0)
+    }
 }
 
 impl GearModel for Model6 {
@@ -398,6 +415,20 @@ impl OdeSystem for ModelTorsional {
             p.c_m * (self.cb * y[1] - ed) + km * backlash(self.cb * y[0] - e, p.half_backlash_m);
         dy[0] = y[1];
         dy[1] = (self.f0 - fs - self.cb * w) / self.m_e;
+    }
+
+    // Switching location: cos β x − e = ±b and the impact pulse's edges.
+    fn switching_count(&self) -> usize {
+        2
+    }
+    fn switching(&self, t: f64, y: &[f64], g: &mut [f64]) -> usize {
+        let d = self.cb * y[0] - self.te(t).0;
+        g[0] = d - self.half.half_backlash_m;
+        g[1] = d + self.half.half_backlash_m;
+        2
+    }
+    fn next_time_event(&self, t: f64) -> f64 {
+        self.pulse.next_edge(t, self.half.mesh_period_s, 0.0)
     }
 }
 

@@ -400,24 +400,9 @@ impl OdeSystem for Model12 {
     /// samples makes them small and many.
     fn next_time_event(&self, t: f64) -> f64 {
         let tm = self.params.mesh_period_s;
-        let k = (t * self.inv_tm).floor();
-        let mut best = f64::INFINITY;
-        for (offset, pulse) in [(0.0, &self.pulse), (self.params.stagger, &self.pulse_right)] {
-            let Some((start, end)) = pulse.window() else {
-                continue;
-            };
-            // The right half's phase is t/T_m + stagger: its pulse starts when
-            // that phase is an integer, at t = (j − stagger) T_m.
-            for ph in [start - offset, end - offset] {
-                for j in [-1.0, 0.0, 1.0, 2.0] {
-                    let te = (k + j + ph) * tm;
-                    if te > t && te < best {
-                        best = te;
-                    }
-                }
-            }
-        }
-        best
+        self.pulse
+            .next_edge(t, tm, 0.0)
+            .min(self.pulse_right.next_edge(t, tm, self.params.stagger))
     }
 }
 
