@@ -102,3 +102,36 @@ fn locating_switching_keeps_bench_rms() {
         assert!((a1 / REF_AXIAL_FULL - 1.0).abs() < 2e-5, "{name}: {a1}");
     }
 }
+
+#[test]
+fn torsional_and_6dof_models_locate_their_backlash_boundaries() {
+    use herringbone_dynamics::six::{Model6, ModelTorsional, SixOptions};
+    let c = case::read(CASE, "bench_12dof_lumped.toml").unwrap();
+    let p = c.params12(None, &Default::default()).unwrap();
+    let rk4 = |steps_per_period, locate| RunSettings {
+        method: Method::Rk4 { steps_per_period },
+        locate_switching: locate,
+        discard_cycles: 50,
+        keep_cycles: 50,
+        ..RunSettings::default()
+    };
+    let tors = ModelTorsional::new(p.clone(), 0.0).unwrap();
+    let six = Model6::new(p, SixOptions::default()).unwrap();
+    let rms = |s: &RunSettings, which: usize| {
+        if which == 0 {
+            run_rms(&mut tors.clone(), s).unwrap().rms_mesh_acceleration
+        } else {
+            run_rms(&mut six.clone(), s).unwrap().rms_mesh_acceleration
+        }
+    };
+    for which in [0, 1] {
+        // Reference: located, 1600 steps per period.
+        let r = rms(&rk4(1600, true), which);
+        let e_on = (rms(&rk4(200, true), which) / r - 1.0).abs();
+        let e_off = (rms(&rk4(200, false), which) / r - 1.0).abs();
+        // Measured: located 5e-8 (torsional) and 1.2e-5 (6-DOF) against
+        // 1.2e-4 and 2.3e-4 stepping across the backlash boundaries.
+        assert!(e_on < 3e-5, "model {which}: located error {e_on}");
+        assert!(e_off > 3.0 * e_on, "model {which}: {e_off} vs {e_on}");
+    }
+}
