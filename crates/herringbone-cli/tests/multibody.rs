@@ -109,6 +109,8 @@ fn out_dir_has_tables_plots_and_bearing_forces_for_the_housing() {
         "mesh_force_components.svg",
         "teeth_in_contact.svg",
         "bearing_forces.svg",
+        "bearing_forces_axial.svg",
+        "pinion_axial_acceleration.svg",
         "speed_spectrum.svg",
         "force_spectrum.svg",
         "transmission_error.svg",
@@ -360,6 +362,15 @@ fn bad_multibody_input_exits_2_naming_the_key() {
             )
         },
         "multibody.initial_backlash_fraction",
+    );
+    expect_input_error(
+        &|t| {
+            t.replace(
+                "initial_backlash_fraction = 0.5",
+                "initial_backlash_fraction = 0.5\nhalf_phase_error_um = 500.0",
+            )
+        },
+        "multibody.half_phase_error_um",
     );
     expect_input_error(
         &|t| t + "\n[multibody.bushing]\nradial_stiffness_n_per_m = 1e9\n",

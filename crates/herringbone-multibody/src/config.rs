@@ -19,6 +19,7 @@ struct MultibodyRaw {
     support: Option<String>,
     initial_backlash_fraction: Option<f64>,
     half_stagger: Option<f64>,
+    half_phase_error_um: Option<f64>,
     steady_start_s: Option<f64>,
     drive: Option<DriveRaw>,
     load: Option<LoadRaw>,
@@ -184,6 +185,8 @@ pub struct MultibodyConfig {
     pub support: Support,
     pub initial_backlash_fraction: f64,
     pub half_stagger: f64,
+    /// Phase error of the gear's right half along the line of action (m).
+    pub half_phase_error: f64,
     pub steady_start: Option<f64>,
     pub drive: Drive,
     pub load: Ramp,
@@ -267,6 +270,12 @@ impl MultibodyConfig {
         .in_closed(0.0, 1.0)?;
         let half_stagger = check("multibody.half_stagger", raw.half_stagger.unwrap_or(0.0))
             .in_closed_open(0.0, 1.0)?;
+        let half_phase_error = check(
+            "multibody.half_phase_error_um",
+            raw.half_phase_error_um.unwrap_or(0.0),
+        )
+        .in_closed(-100.0, 100.0)?
+            * 1e-6;
         let steady_start = match raw.steady_start_s {
             Some(t) => Some(check("multibody.steady_start_s", t).in_closed_open(0.0, end_time)?),
             None => None,
@@ -494,6 +503,7 @@ impl MultibodyConfig {
             support,
             initial_backlash_fraction,
             half_stagger,
+            half_phase_error,
             steady_start,
             drive,
             load,

@@ -38,6 +38,8 @@ pub struct Series {
     pub pinion_speed_deg_s: Vec<f64>,
     pub gear_speed_deg_s: Vec<f64>,
     pub gear_acceleration_rad_s2: Vec<f64>,
+    /// Axial acceleration of the pinion centre (m/s²; 0 on revolute joints, which hold it).
+    pub pinion_axial_acceleration_m_s2: Vec<f64>,
     /// r_b2 θ₂ − r_b1 θ₁ (µm).
     pub transmission_error_um: Vec<f64>,
     /// Per half [left, right], force on the gear: tangential (y), radial (x), axial (z).
@@ -166,6 +168,7 @@ pub fn setup(text: &str, file: &str) -> Result<Setup> {
         cfg.half_stagger,
     );
     contact.edge_taper = cfg.edge_taper;
+    contact.half_phase_error = cfg.half_phase_error;
     let inertia = [pair.pinion.polar_inertia, pair.gear.polar_inertia];
     let mass = [pair.pinion.mass, pair.gear.mass];
     for (i, name) in ["pinion", "gear"].iter().enumerate() {
@@ -269,6 +272,12 @@ fn collect_series(
         s.pinion_speed_deg_s.push(bs.speed[0] * deg);
         s.gear_speed_deg_s.push(bs.speed[1] * deg);
         s.gear_acceleration_rad_s2.push(acc[1]);
+        s.pinion_axial_acceleration_m_s2
+            .push(if matches!(cfg.support, Support::Bushing { .. }) {
+                (f.force[0][2] - spring[0][2]) / model.mass[0]
+            } else {
+                0.0
+            });
         s.transmission_error_um
             .push((rb2 * bs.angle[1] - rb1 * bs.angle[0]) * 1e6);
         let mut tot = [0.0; 4];

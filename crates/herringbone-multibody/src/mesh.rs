@@ -199,6 +199,12 @@ pub struct ToothContact {
     /// contact; a positive value makes the force continuous in the state, which the
     /// bushing model (whose centre motion moves the path ends) needs.
     pub edge_taper: f64,
+    /// Manufacturing phase error of the gear's right half against its left half: its
+    /// teeth turned by this arc along the transverse line of action (m), positive
+    /// closing the right half's drive flanks (and opening its back flanks as much).
+    /// With axially fixed gears it shifts load from one half to the other; with an
+    /// axially free body the body floats until the halves share again.
+    pub half_phase_error: f64,
     // Derived.
     slice_impact: Impact,
     phi02: f64,
@@ -266,6 +272,7 @@ impl ToothContact {
             initial_drive_gap,
             half_stagger,
             edge_taper: 0.0,
+            half_phase_error: 0.0,
         }
     }
 
@@ -321,6 +328,7 @@ impl ToothContact {
             let hand = if h == 0 { 1.0 } else { -1.0 };
             let zc = g.half_center(h);
             let stagger = if h == 1 { self.half_stagger * p } else { 0.0 };
+            let phase = if h == 1 { self.half_phase_error } else { 0.0 };
             let mut seen = [[i64::MIN; 8]; 2];
             let mut nseen = [0usize; 2];
             for si in 0..2 {
@@ -344,7 +352,7 @@ impl ToothContact {
                     let psi2r = -sigma * (s.angle[1] + gamma)
                         + sigma * (tau2 + self.phi02)
                         + g.gear_base_half_angle;
-                    let raw = rs * inv_w - rb1 * psi1 - rb2 * psi2r;
+                    let raw = rs * inv_w - rb1 * psi1 - rb2 * psi2r - sigma * phase;
                     let gap = wrap(raw, self.wrap_center, p);
                     if let Some(d) = detail.as_deref_mut() {
                         let m = if si == 0 {

@@ -221,3 +221,42 @@ fn static_equilibrium_gives_theoretical_forces_exactly() {
         assert!((d[0].force_on_gear[2] + d[1].force_on_gear[2]).abs() < 1e-9);
     }
 }
+
+#[test]
+fn axial_float_balances_a_half_phase_error_by_the_closed_form() {
+    // A phase error ε of the gear's right half (its teeth turned by ε along the line of
+    // action) on axially fixed gears shifts load to the right half: the axial forces no
+    // longer cancel. On bushings the bodies float axially until both halves' gaps are
+    // equal again: relative shift u = ε / (2 tan β_b) (each half's gap changes by
+    // ± tan β_b u), held by the two axial springs in series, so the mean axial resultant
+    // is k_ax u / 2 = k_ax ε / (4 tan β_b).
+    let eps = 1e-6;
+    let ka = 1e6;
+    let fixed = run(&case(0.0, 0.1, 1000, "").replace(
+        "initial_backlash_fraction = 0.5",
+        "initial_backlash_fraction = 0.5\nhalf_phase_error_um = 1.0",
+    ));
+    let floating_case = case(0.0, 0.1, 1000, "")
+        .replace("support = \"revolute\"", "support = \"bushing\"")
+        .replace(
+            "initial_backlash_fraction = 0.5",
+            "initial_backlash_fraction = 0.5\nhalf_phase_error_um = 1.0",
+        )
+        + &format!("\n[multibody.bushing]\naxial_stiffness_n_per_m = {ka}\n");
+    let floating = run(&floating_case);
+    let tan_bb = floating.pair.base_helix_angle.tan();
+    let want = ka * eps / (4.0 * tan_bb);
+    let got = floating.summary.mean_axial_resultant_n.abs();
+    // 5 %: the imbalance that holds the springs needs a slightly unequal load split
+    // itself (of order want / axial mesh stiffness), and the window holds some ringing.
+    assert!(
+        (got - want).abs() < 0.05 * want,
+        "floating: {got} N vs closed form {want} N"
+    );
+    // Axially fixed, a 1 µm error (about the elastic approach of a half) moves most of
+    // the load to one half: the resultant is tens of times the floating one.
+    let fixed_res = fixed.summary.mean_axial_resultant_n.abs();
+    assert!(fixed_res > 20.0 * got, "fixed {fixed_res} N, floating {got} N");
+    // Never more than one half's whole axial force (F_t tan β_w over one half alone).
+    assert!(fixed_res < 2.0 * fixed.theory.axial_per_half * 1.05);
+}

@@ -92,6 +92,21 @@ fn rms_mesh_acceleration(sim: &Simulation) -> f64 {
     (acc / n as f64).sqrt()
 }
 
+/// RMS of a series over the steady part (from `steady_start_s`).
+fn steady_rms(sim: &Simulation, x: &[f64]) -> f64 {
+    let i0 = sim
+        .series
+        .time
+        .iter()
+        .position(|&t| t >= sim.summary.steady_start_s)
+        .unwrap_or(0);
+    let w = &x[i0.min(x.len())..];
+    if w.is_empty() {
+        return 0.0;
+    }
+    (w.iter().map(|v| v * v).sum::<f64>() / w.len() as f64).sqrt()
+}
+
 /// The `simulate --json` object of the multibody model.
 pub fn summary_json(sim: &Simulation) -> Result<Value, Error> {
     let s = &sim.summary;
@@ -112,8 +127,13 @@ pub fn summary_json(sim: &Simulation) -> Result<Value, Error> {
         "rms_mesh_acceleration_m_s2",
         rms_mesh_acceleration(sim),
     )?;
-    // The revolute model has no axial freedom: the pinion's axial acceleration is 0.
-    put(&mut m, "rms_axial_acceleration_m_s2", 0.0)?;
+    // Pinion centre's axial acceleration over the steady part: 0 on revolute joints
+    // (they hold it axially); with bushings the pinion floats on its axial stiffness.
+    put(
+        &mut m,
+        "rms_axial_acceleration_m_s2",
+        steady_rms(sim, &sim.series.pinion_axial_acceleration_m_s2),
+    )?;
     put(
         &mut m,
         "max_dynamic_mesh_force_n",
@@ -323,6 +343,11 @@ fn text(sim: &Simulation) -> String {
         "    tooth pairs in contact (both halves): {:.2} on average\n",
         s.mean_pairs_in_contact
     );
+    o += "    mean bearing forces (magnitude):";
+    for (j, b) in BEARINGS.iter().enumerate() {
+        o += &format!(" {b} {:.1} N", s.mean_bearing_force_n[j]);
+    }
+    o += "\n";
     if let Some((f, _)) = s.speed_peaks.first() {
         o += &format!(
             "    speed spectrum: peak near f_m at {f:.2} Hz, dominant {:.1} Hz\n",
@@ -342,6 +367,7 @@ fn write_outputs(dir: &Path, sim: &Simulation, json: &Value) -> Result<(), Error
             "pinion_speed_deg_s",
             "gear_speed_deg_s",
             "gear_acceleration_rad_s2",
+            "pinion_axial_acceleration_m_s2",
             "transmission_error_um",
             "left_tangential_n",
             "left_radial_n",
@@ -365,6 +391,7 @@ fn write_outputs(dir: &Path, sim: &Simulation, json: &Value) -> Result<(), Error
             &s.pinion_speed_deg_s,
             &s.gear_speed_deg_s,
             &s.gear_acceleration_rad_s2,
+            &s.pinion_axial_acceleration_m_s2,
             &s.transmission_error_um,
             &s.tangential[0],
             &s.radial[0],
@@ -438,6 +465,14 @@ fn write_outputs(dir: &Path, sim: &Simulation, json: &Value) -> Result<(), Error
     p.line("gear", t, &s.gear_acceleration_rad_s2);
     stage_marks(&mut p);
     p.write_svg(&dir.join("gear_acceleration.svg"))?;
+    let mut p = LinePlot::new(
+        "Pinion axial acceleration (0 on revolute joints)",
+        "time (s)",
+        "acceleration (m/s²)",
+    );
+    p.line("pinion centre, z", t, &s.pinion_axial_acceleration_m_s2);
+    stage_marks(&mut p);
+    p.write_svg(&dir.join("pinion_axial_acceleration.svg"))?;
     let mut p = LinePlot::new("Mesh force (normal)", "time (s)", "force (N)");
     p.line("total", t, &s.total_normal);
     p.line("left half", t, &s.normal[0]);
@@ -447,6 +482,10 @@ fn write_outputs(dir: &Path, sim: &Simulation, json: &Value) -> Result<(), Error
     let mut p = LinePlot::new("Mesh force components on the gear", "time (s)", "force (N)");
     p.line("tangential (total)", t, &s.total_tangential);
     p.line("radial (total)", t, &s.total_radial);
+    p.line("tangential left half", t, &s.tangential[0]);
+    p.line("tangential right half", t, &s.tangential[1]);
+    p.line("radial left half", t, &s.radial[0]);
+    p.line("radial right half", t, &s.radial[1]);
     p.line("axial left half", t, &s.axial[0]);
     p.line("axial right half", t, &s.axial[1]);
     p.line("axial resultant", t, &s.axial_resultant);
@@ -484,6 +523,15 @@ fn write_outputs(dir: &Path, sim: &Simulation, json: &Value) -> Result<(), Error
         p.line(b, t, &mags[j]);
     }
     p.write_svg(&dir.join("bearing_forces.svg"))?;
+    let mut p = LinePlot::new(
+        "Bearing forces on the housing (axial, z)",
+        "time (s)",
+        "force (N)",
+    );
+    for (j, b) in BEARINGS.iter().enumerate() {
+        p.line(b, t, &s.bearing[j][2]);
+    }
+    p.write_svg(&dir.join("bearing_forces_axial.svg"))?;
     let fm = sm.mesh_frequency_hz;
     let fmax = (10.0 * fm).max(1.0);
     for (name, file, sp, unit) in [
