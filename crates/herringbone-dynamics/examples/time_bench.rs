@@ -2,7 +2,8 @@
 //! variant in the same format (min and median over in-process repeats).
 //!
 //! `cargo run --release -p herringbone-dynamics --example time_bench -- [repeats] [variant]`
-//! (`variant`: `rust_rk4` or `rust_dp54`; default both — one variant alone is what
+//! (`variant`: `rust_rk4`, `rust_dp54`, `rust_rk4_located`, `rust_dp54_located`;
+//! default all — one variant alone is what
 //! `valgrind --tool=callgrind` is run on to count instructions per solve).
 
 use herringbone_dynamics::case;
@@ -23,26 +24,27 @@ fn main() {
         .and_then(|c| c.params12(None, &Default::default()))
         .expect("bench case");
     let model = Model12::new(p).expect("model");
-    for (name, method) in [
-        (
-            "rust_rk4",
-            Method::Rk4 {
-                steps_per_period: 200,
-            },
-        ),
-        (
-            "rust_dp54",
-            Method::Dp54 {
-                rtol: 1e-6,
-                atol: Atol::Scale(1e-12),
-            },
-        ),
+    let rk4 = Method::Rk4 {
+        steps_per_period: 200,
+    };
+    let dp54 = Method::Dp54 {
+        rtol: 1e-6,
+        atol: Atol::Scale(1e-12),
+    };
+    // The first two are the bench's algorithms (what C and SciPy run); the
+    // `_located` ones land on the switching instants (run.locate_switching).
+    for (name, method, locate) in [
+        ("rust_rk4", rk4.clone(), false),
+        ("rust_dp54", dp54.clone(), false),
+        ("rust_rk4_located", rk4, true),
+        ("rust_dp54_located", dp54, true),
     ] {
         if only.as_deref().is_some_and(|o| o != name) {
             continue;
         }
         let s = RunSettings {
             method,
+            locate_switching: locate,
             ..RunSettings::default()
         };
         let mut walls = Vec::with_capacity(repeats);

@@ -384,6 +384,7 @@ impl OdeSystem for Model12 {
 
     /// Δ₁ − b, Δ₁ + b, Δ₂ − b, Δ₂ + b: the backlash boundaries where f(Δ) kinks
     /// (contact loss and regain on the drive side, back-side contact).
+    #[inline]
     fn switching(&self, _t: f64, y: &[f64], g: &mut [f64]) -> usize {
         let p = &self.params;
         let (cb, rp, rg, b) = (self.cb, p.R_p, p.R_g, p.half_backlash_m);

@@ -123,6 +123,12 @@ fn locate_first<S: OdeSystem + ?Sized>(
             if !(t > lo && t < hi) {
                 t = 0.5 * (lo + hi);
             }
+            // Move at least half the tolerance from either end: once one end sits
+            // on the root to rounding, the secant point would stay beside it and
+            // only the slow halving of the other end's value would close the
+            // bracket; a point half a tolerance inside closes it at once.
+            let min_move = 0.5 * tol;
+            t = t.clamp(lo + min_move, hi - min_move);
             interp(t, y_t);
             sys.switching(t, y_t, g_t);
             let ft = g_t[j];
@@ -391,6 +397,8 @@ impl Rk4 {
         if ng > 0 {
             sys.switching(t0, y, &mut self.ev.g_a);
         }
+        // The next time event, asked for again only once it is passed.
+        let mut te = f64::NEG_INFINITY;
         for k in 0..n_steps {
             let t = t0 + k as f64 * h;
             let t_next = t0 + (k + 1) as f64 * h;
@@ -402,10 +410,12 @@ impl Rk4 {
             loop {
                 let tol = event_tolerance(a, h);
                 let mut b = t_next;
-                let mut te = sys.next_time_event(a);
                 if te <= a + tol {
-                    // Just landed on it (or within the tolerance): the next one.
-                    te = sys.next_time_event(te);
+                    // Passed or just landed on (within the tolerance): the next one.
+                    te = sys.next_time_event(a);
+                    if te <= a + tol {
+                        te = sys.next_time_event(te);
+                    }
                 }
                 if te < t_next - tol {
                     b = te;
@@ -679,6 +689,8 @@ pub struct Dp54 {
     stats: Dp54Stats,
     /// Switching location: g at the current point, at the trial end, scratch.
     ev: EventWork,
+    /// The next time event (∞ with switching location off).
+    t_event: f64,
 }
 
 impl Dp54 {
@@ -717,6 +729,7 @@ impl Dp54 {
             t_end: 0.0,
             stats: Dp54Stats::default(),
             ev: EventWork::default(),
+            t_event: f64::INFINITY,
         })
     }
 
@@ -829,7 +842,9 @@ impl Dp54 {
             }
         };
         self.h_abs = self.h_abs.min(self.opts.max_step);
+        self.t_event = f64::INFINITY;
         if self.opts.locate_switching {
+            self.t_event = f64::NEG_INFINITY;
             let ng = sys.switching_count();
             self.ev.size(n, ng);
             if ng > 0 {
@@ -876,11 +891,10 @@ impl Dp54 {
         let mut rejected = false;
         let locate = self.opts.locate_switching;
         let ng = if locate { self.ev.g_a.len() } else { 0 };
-        let t_event = if locate {
-            Self::next_time_event(sys, t, h_abs)
-        } else {
-            f64::INFINITY
-        };
+        if locate && self.t_event <= t + event_tolerance(t, h_abs) {
+            self.t_event = Self::next_time_event(sys, t, h_abs);
+        }
+        let t_event = self.t_event;
         let mut splits = 0u32;
         // The step-size proposal of a step that was redone up to a switching
         // instant: the landing step is short by construction, its own proposal
