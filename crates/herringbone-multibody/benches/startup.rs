@@ -1,6 +1,8 @@
 //! Start-up run of paper 002's pair with 0.2 mm backlash (the hardest of the study:
 //! longest bouncing). `short`: the first 0.1 s (ramps, impacts); `full`: the whole
-//! 0.5 s at 10,000 output steps, the figure the issue asks to be under 10 s.
+//! 0.5 s at 10,000 output steps, the figure the issue asks to be under 10 s;
+//! `bushing_full_0.5s`: the same on bushing bearings (14 states); `paper001_0.2s`:
+//! paper 001's bearing-force run (examples/paper001_multibody.toml).
 //! Run: cargo bench -p herringbone-multibody -- --quick
 
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -19,6 +21,12 @@ fn case(end: f64, steps: usize) -> String {
 fn bench(c: &mut Criterion) {
     let short = case(0.1, 2000);
     let full = case(0.5, 10_000);
+    let bushing = full.replace("support = \"revolute\"", "support = \"bushing\"");
+    let p001 = std::fs::read_to_string(format!(
+        "{}/../../examples/paper001_multibody.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap();
     let mut g = c.benchmark_group("multibody_startup_backlash_0.2mm");
     g.sample_size(10);
     g.bench_function("short_0.1s", |b| {
@@ -37,6 +45,16 @@ fn bench(c: &mut Criterion) {
                 .steps
         })
     });
+    for (name, text) in [("bushing_full_0.5s", &bushing), ("paper001_0.2s", &p001)] {
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                herringbone_multibody::simulate(text, "bench", |_, _| {})
+                    .unwrap()
+                    .stats
+                    .steps
+            })
+        });
+    }
     g.finish();
 }
 
