@@ -300,3 +300,47 @@ fn right_half_keys_are_checked_and_com_axial_reported() {
         Some(0.0)
     );
 }
+
+#[test]
+fn nondimensional_option_gives_the_dimensional_answer_in_si() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = BENCH
+        .replace("keep_cycles = 200", "keep_cycles = 30")
+        .replace("discard_cycles = 100", "discard_cycles = 20");
+    let run = |name: &str, text: &str| -> serde_json::Value {
+        let case = write_case(dir.path(), name, text);
+        let out = bin()
+            .args(["simulate", case.to_str().unwrap(), "--json"])
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let a = run("dim.toml", &base);
+    let b = run(
+        "nd.toml",
+        &base.replace(
+            "kind = \"12dof\"",
+            "kind = \"12dof\"\nnondimensional = true",
+        ),
+    );
+    for k in [
+        "rms_mesh_acceleration_m_s2",
+        "rms_axial_acceleration_m_s2",
+        "max_dynamic_mesh_force_n",
+    ] {
+        let (x, y) = (a[k].as_f64().unwrap(), b[k].as_f64().unwrap());
+        // DP54 at rtol 1e-6: the two forms differ by the integration error (< 1e-4).
+        assert!((x - y).abs() < 1e-4 * x.abs(), "{k}: {x} vs {y}");
+    }
+    // Reported in SI: the mesh frequency is the dimensional one.
+    assert_eq!(a["mesh_frequency_hz"], b["mesh_frequency_hz"]);
+    expect_input_error(
+        &base.replace("kind = \"12dof\"", "kind = \"12dof\"\nnondimensional = 1"),
+        "nondimensional",
+    );
+}

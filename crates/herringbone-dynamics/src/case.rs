@@ -29,6 +29,9 @@ pub struct ModelRaw {
     /// Transmission-error excitation amplitude e (µm, normal direction, 6-DOF and
     /// torsional; harmonic at the mesh frequency; default 0).
     pub te_amplitude_um: Option<f64>,
+    /// Integrate in nondimensional time τ = ω_n t and displacements / L
+    /// ([`crate::nondim`]); results in SI (default false).
+    pub nondimensional: Option<bool>,
 }
 
 #[derive(Debug, Clone, Deserialize, Default)]

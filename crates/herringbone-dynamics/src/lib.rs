@@ -15,6 +15,7 @@
 pub mod case;
 pub mod excitation;
 pub mod modal;
+pub mod nondim;
 pub mod sim;
 pub mod six;
 pub mod twelve;

@@ -6,6 +6,15 @@
 //! `φ = M^{-1/2} u`. Each mode is classed torsional, lateral or axial by where
 //! its kinetic energy (Σ m_i φ_i² over the DOFs of that kind) is largest.
 //!
+//! Damped modes ([`damped_modes`]): the eigenvalues λ of the first-order state
+//! matrix A = [[0, I], [−M⁻¹K, −M⁻¹C]] with the element dampers of the model
+//! ([`damping12`]); each complex pair gives the natural frequency |λ|/2π, the damped
+//! frequency Im λ/2π and the damping ratio −Re λ/|λ|. With non-proportional damping
+//! (ζ = 0.1 on every element, as the bench) |λ| differs from the undamped ω where
+//! two modes are close: the bench case's 7th and 8th (axial) modes are 1078.2 and
+//! 1261.7 Hz undamped, 1084.3 and 1254.0 Hz as |λ|, the values of
+//! ../shared/bench/README.md note 6.
+//!
 //! 12-DOF stiffness: supports on the diagonal, the shaft couplings k_pz12, k_gz12
 //! between the halves' z, and per half `k̄_m g_h g_hᵀ` with g_h the gradient of Δ_h
 //! (paper 000's Δ; see [`crate::twelve`]).
@@ -169,6 +178,103 @@ pub fn linearize12(p: &Params12) -> LinearSystem {
         mass,
         stiffness: k,
     }
+}
+
+/// The 12-DOF model's damping matrix (row-major 12 × 12), assembled as the
+/// stiffness of [`linearize12`] with the dampers: c_py, c_pz, c_pt, c_gy, c_gz, c_gt
+/// on the diagonal, c_pz12, c_gz12 between the halves, c_m g_h g_hᵀ per half.
+pub fn damping12(p: &Params12) -> Vec<f64> {
+    let n = 12;
+    let (cb, sb) = (p.beta_1_rad.cos(), p.beta_1_rad.sin());
+    let mut c = vec![0.0; n * n];
+    let diag = [p.c_py, p.c_pz, p.c_pt, p.c_gy, p.c_gz, p.c_gt];
+    for h in 0..2 {
+        for (i, d) in diag.iter().enumerate() {
+            c[(6 * h + i) * n + 6 * h + i] += d;
+        }
+    }
+    for (a, b, cc) in [(1usize, 7usize, p.c_pz12), (4, 10, p.c_gz12)] {
+        c[a * n + a] += cc;
+        c[b * n + b] += cc;
+        c[a * n + b] -= cc;
+        c[b * n + a] -= cc;
+    }
+    let g1 = [cb, sb, cb * p.R_p, -cb, -sb, -cb * p.R_g];
+    let g2 = [cb, -sb, cb * p.R_p, -cb, sb, -cb * p.R_g];
+    for (off, g) in [(0usize, g1), (6, g2)] {
+        for i in 0..6 {
+            for j in 0..6 {
+                c[(off + i) * n + off + j] += p.c_m * g[i] * g[j];
+            }
+        }
+    }
+    c
+}
+
+/// One mode of the damped linear system.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DampedMode {
+    /// |λ| / 2π (Hz).
+    pub frequency_hz: f64,
+    /// Im λ / 2π (Hz); 0 for an overdamped (real) root.
+    pub damped_frequency_hz: f64,
+    /// −Re λ / |λ|.
+    pub damping_ratio: f64,
+}
+
+/// The modes of M q̈ + C q̇ + K q = 0 (`c` row-major n × n) from the state
+/// matrix's eigenvalues, ascending in |λ|: one entry per complex-conjugate pair
+/// and per real root.
+pub fn damped_modes(sys: &LinearSystem, c: &[f64]) -> Result<Vec<DampedMode>> {
+    let n = sys.mass.len();
+    if n == 0 || sys.stiffness.len() != n * n || c.len() != n * n {
+        return Err(Error::input(
+            "modal",
+            n,
+            "needs square stiffness and damping matrices of the system's size",
+        ));
+    }
+    if let Some(i) = sys.mass.iter().position(|m| !(m.is_finite() && *m > 0.0)) {
+        return Err(Error::input(
+            format!("modal.mass[{}]", sys.names[i]),
+            sys.mass[i],
+            "must be > 0",
+        ));
+    }
+    let a = faer::Mat::<f64>::from_fn(2 * n, 2 * n, |i, j| {
+        if i < n {
+            if j == n + i {
+                1.0
+            } else {
+                0.0
+            }
+        } else {
+            let r = i - n;
+            if j < n {
+                -sys.stiffness[r * n + j] / sys.mass[r]
+            } else {
+                -c[r * n + j - n] / sys.mass[r]
+            }
+        }
+    });
+    let lam = a
+        .eigenvalues()
+        .map_err(|e| Error::solver(0.0, &[], format!("eigenvalues failed: {e:?}")))?;
+    let mut out: Vec<DampedMode> = lam
+        .iter()
+        // One of each conjugate pair; real roots once.
+        .filter(|l| l.im >= 0.0)
+        .map(|l| {
+            let abs = (l.re * l.re + l.im * l.im).sqrt();
+            DampedMode {
+                frequency_hz: abs / (2.0 * std::f64::consts::PI),
+                damped_frequency_hz: l.im / (2.0 * std::f64::consts::PI),
+                damping_ratio: if abs > 0.0 { -l.re / abs } else { 0.0 },
+            }
+        })
+        .collect();
+    out.sort_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz));
+    Ok(out)
 }
 
 /// Paper 001's 6-DOF model (whole pair from one half's parameters) linearised.

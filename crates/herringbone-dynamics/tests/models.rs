@@ -364,3 +364,60 @@ fn solver_failure_is_reported_with_time() {
     assert!(matches!(e, herringbone_core::Error::Solver { .. }), "{e:?}");
     let _ = m.dim();
 }
+
+#[test]
+fn damped_modes_of_the_bench_case_are_the_readme_list() {
+    // ../shared/bench/README.md note 6 lists 53, 82, 109, 676, 705, 807, 1084,
+    // 1254, 1348, 2089, 3640, 3696 Hz. They are |λ|/2π of the damped state matrix
+    // (ζ = 0.1 on every element, non-proportional): rounded to the Hz as printed,
+    // all twelve agree. The undamped 7th and 8th (1078.2, 1261.7) do not.
+    let p = bench_params();
+    let lin = linearize12(&p);
+    let dm = modal::damped_modes(&lin, &modal::damping12(&p)).unwrap();
+    // Underdamped pairs only (ζ < 1): there are exactly twelve.
+    let under: Vec<_> = dm.iter().filter(|m| m.damped_frequency_hz > 0.0).collect();
+    assert_eq!(under.len(), 12);
+    let readme = [
+        53.0, 82.0, 109.0, 676.0, 705.0, 807.0, 1084.0, 1254.0, 1348.0, 2089.0, 3640.0, 3696.0,
+    ];
+    for (m, r) in under.iter().zip(readme) {
+        assert_eq!(m.frequency_hz.round(), r, "{m:?}");
+    }
+    let und = modal::modes(&lin).unwrap();
+    assert!((und[6].frequency_hz - 1078.2).abs() < 0.1);
+    assert!((und[7].frequency_hz - 1261.7).abs() < 0.1);
+}
+
+#[test]
+fn damped_modes_closed_forms() {
+    // One DOF: λ = −ζω ± iω√(1 − ζ²), so |λ| = ω and −Re λ/|λ| = ζ exactly.
+    let (m, k, zeta): (f64, f64, f64) = (2.0, 8.0e6, 0.07);
+    let c = 2.0 * zeta * (k * m).sqrt();
+    let sys = modal::LinearSystem {
+        names: vec!["x"],
+        kinds: vec![modal::DofKind::Lateral],
+        mass: vec![m],
+        stiffness: vec![k],
+    };
+    let d = modal::damped_modes(&sys, &[c]).unwrap();
+    let w = (k / m).sqrt() / (2.0 * std::f64::consts::PI);
+    assert!((d[0].frequency_hz / w - 1.0).abs() < 1e-12);
+    assert!((d[0].damping_ratio - zeta).abs() < 1e-12);
+    assert!((d[0].damped_frequency_hz / (w * (1.0 - zeta * zeta).sqrt()) - 1.0).abs() < 1e-12);
+    // Proportional damping C = βK leaves |λ| at the undamped ω of every mode.
+    let p = bench_params();
+    let lin = linearize12(&p);
+    let beta = 1e-6;
+    let cmat: Vec<f64> = lin.stiffness.iter().map(|v| beta * v).collect();
+    let dm = modal::damped_modes(&lin, &cmat).unwrap();
+    let und = modal::modes(&lin).unwrap();
+    for (a, b) in dm.iter().zip(&und) {
+        // The non-symmetric 24 × 24 eigensolver is backward stable: errors of about
+        // ε‖A‖ with ‖A‖ ~ 1e9 s⁻², ~1e-7 relative for the low modes (measured 6e-8
+        // at 109 Hz). 1e-6.
+        assert!(
+            (a.frequency_hz / b.frequency_hz - 1.0).abs() < 1e-6,
+            "{a:?} {b:?}"
+        );
+    }
+}

@@ -6,9 +6,11 @@ use crate::case::Case;
 use herringbone_analysis as an;
 use herringbone_core::Result;
 use herringbone_dynamics::case::{self as dcase, DynamicsCase, External, Kind, StiffnessSource};
-use herringbone_dynamics::sim::{self, Counters, GearModel, Record, RunSettings};
+use herringbone_dynamics::nondim::Nondim;
+use herringbone_dynamics::sim::{self, Atol, Counters, GearModel, Method, Record, RunSettings};
 use herringbone_dynamics::six::{ContactPath, Model6, ModelTorsional, SixOptions};
 use herringbone_dynamics::twelve::Model12;
+use herringbone_ode::OdeSystem;
 use herringbone_report::num;
 use serde_json::{json, Map, Value};
 
@@ -234,8 +236,9 @@ pub fn simulate(case: &Case) -> Result<SimulateOutcome> {
                 p12.m_p,
                 p12.k_pz == 0.0 && p12.c_pz == 0.0,
             );
+            let scales = nondim_scales(&dc, &p12)?;
             let m = Model12::new(p12)?;
-            let mut out = run_model(m, &dc, notes, warnings)?;
+            let mut out = run_case_model(m, scales, &dc, notes, warnings)?;
             if floating {
                 let f = &out.record.force;
                 let a: Vec<f64> = f[0]
@@ -278,13 +281,81 @@ pub fn simulate(case: &Case) -> Result<SimulateOutcome> {
                 te_amplitude_m: dc.model.te_amplitude_um.unwrap_or(0.0) * 1e-6,
                 rayleigh,
             };
-            run_model(Model6::new(p12, opts)?, &dc, notes, warnings)
+            let scales = nondim_scales(&dc, &p12)?;
+            run_case_model(Model6::new(p12, opts)?, scales, &dc, notes, warnings)
         }
         Kind::Torsional => {
+            let scales = nondim_scales(&dc, &p12)?;
             let m = ModelTorsional::new(p12, dc.model.te_amplitude_um.unwrap_or(0.0) * 1e-6)?;
-            run_model(m, &dc, notes, warnings)
+            run_case_model(m, scales, &dc, notes, warnings)
         }
     }
+}
+
+/// (ω_n, L) when the case asks for the nondimensional form.
+fn nondim_scales(
+    dc: &DynamicsCase,
+    p: &herringbone_dynamics::twelve::Params12,
+) -> Result<Option<(f64, f64)>> {
+    if dc.model.nondimensional.unwrap_or(false) {
+        Ok(Some(herringbone_dynamics::nondim::scales(p)?))
+    } else {
+        Ok(None)
+    }
+}
+
+/// Run a built model, in nondimensional form if `scales` = Some((ω_n, L)): the
+/// record and statistics come back in SI either way.
+pub fn run_case_model<M: GearModel>(
+    m: M,
+    scales: Option<(f64, f64)>,
+    dc: &DynamicsCase,
+    mut notes: Vec<String>,
+    warnings: Vec<String>,
+) -> Result<SimulateOutcome> {
+    let Some((omega, length)) = scales else {
+        return run_model(m, dc, notes, warnings);
+    };
+    let mut nd = Nondim::new(m, omega, length)?;
+    let mut settings = dc.run.clone();
+    // Tolerances given per state are on y; the integrator sees ȳ.
+    if let Method::Dp54 {
+        atol: Atol::PerState(a),
+        ..
+    } = &mut settings.method
+    {
+        *a = nd.scale_atol(a)?;
+    }
+    notes.push(format!(
+        "nondimensional form: tau = omega_n t with omega_n = {omega:.6e} rad/s, displacements / {:.6e} m",
+        length
+    ));
+    let t0 = std::time::Instant::now();
+    let (mut record, counters) = sim::run_record(&mut nd, &settings)?;
+    let wall = t0.elapsed().as_secs_f64();
+    for t in &mut record.time_s {
+        *t /= omega;
+    }
+    let dim = nd.dim();
+    for row in record.poincare_states.chunks_mut(dim) {
+        nd.to_si_state(row);
+    }
+    let inner = nd.inner();
+    let summary = summarize(inner, &record, &dc.run, dc.steady_state_tolerance)?;
+    Ok(SimulateOutcome {
+        model: inner.name(),
+        integrator: settings.method.name(),
+        counters,
+        wall_time_s: wall,
+        mesh_frequency_hz: 1.0 / inner.mesh_period(),
+        half_backlash_m: inner.half_backlash(),
+        nominal_mesh_force_n: inner.nominal_mesh_force(),
+        settings: dc.run.clone(),
+        record,
+        summary,
+        notes,
+        warnings,
+    })
 }
 
 /// Run a built model with the case's settings and take the statistics.
@@ -499,7 +570,10 @@ mod tests {
         let old = run_model(Model12::new(p).unwrap(), &dc, vec![], vec![]).unwrap();
         // Bitwise: the right half's excitation is the same numbers either way.
         assert_eq!(out.record.force, old.record.force);
-        assert_eq!(out.summary, old.summary);
+        // (The pipeline adds the pinion's rigid-body axial acceleration, 0 here.)
+        let mut want = old.summary.clone();
+        want.rms_pinion_axial_com_acceleration_m_s2 = Some(0.0);
+        assert_eq!(out.summary, want);
         // And the halves stay equal.
         assert_eq!(out.record.force[0], out.record.force[1]);
     }
