@@ -270,12 +270,13 @@ fn two_dof_torsional_modes_match_closed_form() {
 
 #[test]
 fn twelve_dof_modes_match_bench_readme() {
-    // ../shared/bench/README.md, note 6, quoted to the nearest Hz. Ten of twelve agree
-    // to the quoting (within 0.6 Hz); the 7th and 8th (axial, close together) read
-    // 1078.2 and 1261.7 against 1084 and 1254 (±0.6 %). The README does not say how
-    // its list was computed (undamped or damped state-matrix eigenvalues; with
-    // non-proportional damping two close modes can shift apart like this), so the
-    // tolerance is max(0.6 Hz, 0.7 %). See docs/validation.md.
+    // ../shared/bench/README.md, note 6, quoted to the nearest Hz. These are the
+    // undamped modes: ten of twelve agree to the quoting (within 0.6 Hz); the 7th
+    // and 8th (axial, close together) read 1078.2 and 1261.7 against 1084 and 1254
+    // (±0.6 %), because the README lists |λ|/2π of the damped state matrix, where
+    // the non-proportional damping pushes the two close modes apart (reproduced
+    // exactly by `damped_modes_of_the_bench_case_are_the_readme_list`). Hence
+    // max(0.6 Hz, 0.7 %) here. See docs/validation.md.
     let want = [
         53.0, 82.0, 109.0, 676.0, 705.0, 807.0, 1084.0, 1254.0, 1348.0, 2089.0, 3640.0, 3696.0,
     ];
