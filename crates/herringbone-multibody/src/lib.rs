@@ -40,6 +40,10 @@ pub struct Series {
     pub gear_acceleration_rad_s2: Vec<f64>,
     /// Axial acceleration of the pinion centre (m/s²; 0 on revolute joints, which hold it).
     pub pinion_axial_acceleration_m_s2: Vec<f64>,
+    /// Acceleration of the drive-flank approach along the transverse line of action
+    /// (m/s²): r_b2 ω̇₂ − r_b1 ω̇₁ + n · (a_gear − a_pinion), n the line of action at the
+    /// assembled centre distance (the centre terms are 0 on revolute joints).
+    pub mesh_acceleration_m_s2: Vec<f64>,
     /// r_b2 θ₂ − r_b1 θ₁ (µm).
     pub transmission_error_um: Vec<f64>,
     /// Per half [left, right], force on the gear: tangential (y), radial (x), axial (z).
@@ -260,6 +264,11 @@ fn collect_series(
     let deg = 180.0 / std::f64::consts::PI;
     let rb1 = model.contact.geom.pinion_base_radius;
     let rb2 = model.contact.geom.gear_base_radius;
+    let alpha_w = ((rb1 + rb2) / model.contact.geom.center_distance)
+        .min(1.0)
+        .acos();
+    // Drive-flank line of action (gap rate n · (v_gear − v_pinion), see mesh.rs).
+    let line_of_action = [alpha_w.sin(), alpha_w.cos()];
     for (i, &t) in t_out.iter().enumerate() {
         let y = &states[i * n..(i + 1) * n];
         if y.iter().any(|v| !v.is_finite()) {
@@ -272,12 +281,20 @@ fn collect_series(
         s.pinion_speed_deg_s.push(bs.speed[0] * deg);
         s.gear_speed_deg_s.push(bs.speed[1] * deg);
         s.gear_acceleration_rad_s2.push(acc[1]);
-        s.pinion_axial_acceleration_m_s2
-            .push(if matches!(cfg.support, Support::Bushing { .. }) {
-                (f.force[0][2] - spring[0][2]) / model.mass[0]
+        let bushing = matches!(cfg.support, Support::Bushing { .. });
+        let centre_acc = |b: usize, c: usize| {
+            if bushing {
+                (f.force[b][c] - spring[b][c]) / model.mass[b]
             } else {
                 0.0
-            });
+            }
+        };
+        s.pinion_axial_acceleration_m_s2.push(centre_acc(0, 2));
+        s.mesh_acceleration_m_s2.push(
+            rb2 * acc[1] - rb1 * acc[0]
+                + line_of_action[0] * (centre_acc(1, 0) - centre_acc(0, 0))
+                + line_of_action[1] * (centre_acc(1, 1) - centre_acc(0, 1)),
+        );
         s.transmission_error_um
             .push((rb2 * bs.angle[1] - rb1 * bs.angle[0]) * 1e6);
         let mut tot = [0.0; 4];
@@ -302,7 +319,6 @@ fn collect_series(
         s.total_normal.push(tot[3]);
         // Loads on the housing: the mesh force on each body (rigid joints) or the
         // bushing force, and the mesh moments about the body centre.
-        let bushing = matches!(cfg.support, Support::Bushing { .. });
         for b in 0..2 {
             let total = if bushing { spring[b] } else { f.force[b] };
             let mut m = [0.0; 2];

@@ -62,36 +62,6 @@ fn pct(sim: f64, theory: f64) -> f64 {
     }
 }
 
-/// Circumferential mesh acceleration r_b2 ω̇₂ − r_b1 ω̇₁ over the steady part (m/s²), RMS.
-fn rms_mesh_acceleration(sim: &Simulation) -> f64 {
-    let s = &sim.series;
-    let rb1 = sim.pair.pinion.base_radius;
-    let rb2 = sim.pair.gear.base_radius;
-    let i0 = s
-        .time
-        .iter()
-        .position(|&t| t >= sim.summary.steady_start_s)
-        .unwrap_or(0);
-    let deg = std::f64::consts::PI / 180.0;
-    let dt = s.time.get(1).map_or(1.0, |t| t - s.time[0]);
-    let n = s.time.len() - i0;
-    if n < 2 {
-        return 0.0;
-    }
-    let mut acc = 0.0;
-    for i in i0..s.time.len() {
-        // Pinion acceleration from the speed history (a prescribed STEP, exact after the ramp).
-        let w1dot = if i + 1 < s.time.len() {
-            (s.pinion_speed_deg_s[i + 1] - s.pinion_speed_deg_s[i]) * deg / dt
-        } else {
-            0.0
-        };
-        let a = rb2 * s.gear_acceleration_rad_s2[i] - rb1 * w1dot;
-        acc += a * a;
-    }
-    (acc / n as f64).sqrt()
-}
-
 /// RMS of a series over the steady part (from `steady_start_s`).
 fn steady_rms(sim: &Simulation, x: &[f64]) -> f64 {
     let i0 = sim
@@ -125,7 +95,8 @@ pub fn summary_json(sim: &Simulation) -> Result<Value, Error> {
     put(
         &mut m,
         "rms_mesh_acceleration_m_s2",
-        rms_mesh_acceleration(sim),
+        // The mesh approach r_b2 ω̇₂ − r_b1 ω̇₁ + n·(a₂ − a₁) along the line of action.
+        steady_rms(sim, &sim.series.mesh_acceleration_m_s2),
     )?;
     // Pinion centre's axial acceleration over the steady part: 0 on revolute joints
     // (they hold it axially); with bushings the pinion floats on its axial stiffness.
@@ -368,6 +339,7 @@ fn write_outputs(dir: &Path, sim: &Simulation, json: &Value) -> Result<(), Error
             "gear_speed_deg_s",
             "gear_acceleration_rad_s2",
             "pinion_axial_acceleration_m_s2",
+            "mesh_acceleration_m_s2",
             "transmission_error_um",
             "left_tangential_n",
             "left_radial_n",
@@ -392,6 +364,7 @@ fn write_outputs(dir: &Path, sim: &Simulation, json: &Value) -> Result<(), Error
             &s.gear_speed_deg_s,
             &s.gear_acceleration_rad_s2,
             &s.pinion_axial_acceleration_m_s2,
+            &s.mesh_acceleration_m_s2,
             &s.transmission_error_um,
             &s.tangential[0],
             &s.radial[0],
