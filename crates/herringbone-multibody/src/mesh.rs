@@ -620,6 +620,32 @@ mod tests {
     }
 
     #[test]
+    fn half_phase_error_moves_the_right_half_flanks_only() {
+        // The gear's right half turned by ε along the line of action: its drive gap is
+        // ε smaller, its back gap ε larger (their sum stays the backlash j_bt), and the
+        // left half is untouched.
+        let a = 67.4393e-3;
+        let c0 = contact(a, 1);
+        let mut c1 = contact(a, 1);
+        let eps = 2e-6;
+        c1.half_phase_error = eps;
+        for i in 0..10 {
+            let s = BodyState {
+                angle: [i as f64 * 0.029, i as f64 * 0.017],
+                ..Default::default()
+            };
+            let (mut d0, mut d1) = ([HalfForces::default(); 2], [HalfForces::default(); 2]);
+            c0.forces(&s, Some(&mut d0));
+            c1.forces(&s, Some(&mut d1));
+            assert_eq!(d0[0].min_drive_gap, d1[0].min_drive_gap);
+            assert_eq!(d0[0].min_back_gap, d1[0].min_back_gap);
+            // 1e-12 m: round-off of gaps of ~1e-4 m (away from the wrap at ± p_bt / 2).
+            assert!((d0[1].min_drive_gap - eps - d1[1].min_drive_gap).abs() < 1e-12);
+            assert!((d0[1].min_back_gap + eps - d1[1].min_back_gap).abs() < 1e-12);
+        }
+    }
+
+    #[test]
     fn static_mesh_torque_matches_virtual_work() {
         // Q_θ2 = −∂V/∂θ2: finite-difference the force field against its potential by
         // comparing the torque with F_t r_b2 for a uniformly penetrated mesh.
