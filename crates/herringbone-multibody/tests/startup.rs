@@ -256,7 +256,10 @@ fn axial_float_balances_a_half_phase_error_by_the_closed_form() {
     // Axially fixed, a 1 µm error (about the elastic approach of a half) moves most of
     // the load to one half: the resultant is tens of times the floating one.
     let fixed_res = fixed.summary.mean_axial_resultant_n.abs();
-    assert!(fixed_res > 20.0 * got, "fixed {fixed_res} N, floating {got} N");
+    assert!(
+        fixed_res > 20.0 * got,
+        "fixed {fixed_res} N, floating {got} N"
+    );
     // Never more than one half's whole axial force (F_t tan β_w over one half alone).
     assert!(fixed_res < 2.0 * fixed.theory.axial_per_half * 1.05);
 }
