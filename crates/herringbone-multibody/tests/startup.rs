@@ -263,3 +263,23 @@ fn axial_float_balances_a_half_phase_error_by_the_closed_form() {
     // Never more than one half's whole axial force (F_t tan β_w over one half alone).
     assert!(fixed_res < 2.0 * fixed.theory.axial_per_half * 1.05);
 }
+
+#[test]
+fn contact_damping_at_the_real_approach_removes_the_steady_ringing() {
+    // What decides whether the mesh force touches zero after the start-up (validation
+    // notes): at 60 rpm the mesh is driven quasi-statically, so the steady fluctuation
+    // is the start-up ringing of the contact mode, which Adams' IMPACT leaves almost
+    // undamped when the damping ramps in over d_max = 0.1 mm while the approach is
+    // ≈ 1 µm. With d_max = 1 µm the damping acts and the ringing is gone.
+    let base = case(0.2, 0.2, 4000, "");
+    let loose = run(&base);
+    let damped = run(&base.replace("penetration_depth_mm = 0.1", "penetration_depth_mm = 0.001"));
+    let range =
+        |s: &herringbone_multibody::Summary| s.steady_mesh_force_max_n - s.steady_mesh_force_min_n;
+    let (l, d) = (&loose.summary, &damped.summary);
+    // Damped: the force stays within 5 % of its mean (266 N) and never separates.
+    assert!(range(d) < 0.05 * d.mean_normal_force_n, "{}", range(d));
+    assert_eq!(d.separated_fraction, 0.0);
+    // Undamped (the Adams default): several times the damped range.
+    assert!(range(l) > 5.0 * range(d), "{} vs {}", range(l), range(d));
+}
