@@ -373,6 +373,15 @@ fn bad_multibody_input_exits_2_naming_the_key() {
         "multibody.half_phase_error_um",
     );
     expect_input_error(
+        &|t| {
+            t.replace(
+                "initial_backlash_fraction = 0.5",
+                "initial_backlash_fraction = 0.5\nhalf_lead_error_um = -200.0",
+            )
+        },
+        "multibody.half_lead_error_um",
+    );
+    expect_input_error(
         &|t| t + "\n[multibody.bushing]\nradial_stiffness_n_per_m = 1e9\n",
         "multibody.bushing",
     );

@@ -20,6 +20,7 @@ struct MultibodyRaw {
     initial_backlash_fraction: Option<f64>,
     half_stagger: Option<f64>,
     half_phase_error_um: Option<f64>,
+    half_lead_error_um: Option<f64>,
     steady_start_s: Option<f64>,
     drive: Option<DriveRaw>,
     load: Option<LoadRaw>,
@@ -187,6 +188,8 @@ pub struct MultibodyConfig {
     pub half_stagger: f64,
     /// Phase error of the gear's right half along the line of action (m).
     pub half_phase_error: f64,
+    /// Helix (lead) error f_Hβ of the gear's right half over its face width (m).
+    pub half_lead_error: f64,
     pub steady_start: Option<f64>,
     pub drive: Drive,
     pub load: Ramp,
@@ -273,6 +276,12 @@ impl MultibodyConfig {
         let half_phase_error = check(
             "multibody.half_phase_error_um",
             raw.half_phase_error_um.unwrap_or(0.0),
+        )
+        .in_closed(-100.0, 100.0)?
+            * 1e-6;
+        let half_lead_error = check(
+            "multibody.half_lead_error_um",
+            raw.half_lead_error_um.unwrap_or(0.0),
         )
         .in_closed(-100.0, 100.0)?
             * 1e-6;
@@ -504,6 +513,7 @@ impl MultibodyConfig {
             initial_backlash_fraction,
             half_stagger,
             half_phase_error,
+            half_lead_error,
             steady_start,
             drive,
             load,

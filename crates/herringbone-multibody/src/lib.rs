@@ -173,6 +173,7 @@ pub fn setup(text: &str, file: &str) -> Result<Setup> {
     );
     contact.edge_taper = cfg.edge_taper;
     contact.half_phase_error = cfg.half_phase_error;
+    contact.half_lead_error = cfg.half_lead_error;
     let inertia = [pair.pinion.polar_inertia, pair.gear.polar_inertia];
     let mass = [pair.pinion.mass, pair.gear.mass];
     for (i, name) in ["pinion", "gear"].iter().enumerate() {

@@ -205,6 +205,10 @@ pub struct ToothContact {
     /// With axially fixed gears it shifts load from one half to the other; with an
     /// axially free body the body floats until the halves share again.
     pub half_phase_error: f64,
+    /// Helix (lead) error of the gear's right half over its face width (m, along the line
+    /// of action, as f_Hβ): the flank offset grows linearly across the half, from
+    /// −f/2 at one edge to +f/2 at the other (added to the phase error; 0 at the half's centre).
+    pub half_lead_error: f64,
     // Derived.
     slice_impact: Impact,
     phi02: f64,
@@ -273,6 +277,7 @@ impl ToothContact {
             half_stagger,
             edge_taper: 0.0,
             half_phase_error: 0.0,
+            half_lead_error: 0.0,
         }
     }
 
@@ -328,7 +333,7 @@ impl ToothContact {
             let hand = if h == 0 { 1.0 } else { -1.0 };
             let zc = g.half_center(h);
             let stagger = if h == 1 { self.half_stagger * p } else { 0.0 };
-            let phase = if h == 1 { self.half_phase_error } else { 0.0 };
+            let phase = self.half_phase_error;
             let mut seen = [[i64::MIN; 8]; 2];
             let mut nseen = [0usize; 2];
             for si in 0..2 {
@@ -352,7 +357,12 @@ impl ToothContact {
                     let psi2r = -sigma * (s.angle[1] + gamma)
                         + sigma * (tau2 + self.phi02)
                         + g.gear_base_half_angle;
-                    let raw = rs * inv_w - rb1 * psi1 - rb2 * psi2r - sigma * phase;
+                    let offset = if h == 1 {
+                        phase + self.half_lead_error * (z - zc) / g.face_width
+                    } else {
+                        0.0
+                    };
+                    let raw = rs * inv_w - rb1 * psi1 - rb2 * psi2r - sigma * offset;
                     let gap = wrap(raw, self.wrap_center, p);
                     if let Some(d) = detail.as_deref_mut() {
                         let m = if si == 0 {
@@ -643,6 +653,32 @@ mod tests {
             assert!((d0[1].min_drive_gap - eps - d1[1].min_drive_gap).abs() < 1e-12);
             assert!((d0[1].min_back_gap + eps - d1[1].min_back_gap).abs() < 1e-12);
         }
+    }
+
+    #[test]
+    fn half_lead_error_tilts_the_right_half_flank_across_the_width() {
+        // f_Hβ over the right half: the slice gaps shift by −f (z − z_c)/b, so the drive
+        // gaps of the outermost slices differ by f (n − 1)/n and their mean is unchanged.
+        let a = 67.4393e-3;
+        let n = 5;
+        let c0 = contact(a, n);
+        let mut c1 = contact(a, n);
+        let f = 3e-6;
+        c1.half_lead_error = f;
+        let s = BodyState::default();
+        let (mut d0, mut d1) = ([HalfForces::default(); 2], [HalfForces::default(); 2]);
+        c0.forces(&s, Some(&mut d0));
+        c1.forces(&s, Some(&mut d1));
+        assert_eq!(d0[0].min_drive_gap, d1[0].min_drive_gap);
+        // min over the slices: the slice at the + edge (z − z_c = 2b/5) closes by 0.4 f.
+        let shift = 0.4 * f;
+        assert!(
+            (d0[1].min_drive_gap - shift - d1[1].min_drive_gap).abs() < 1e-12,
+            "{} {}",
+            d0[1].min_drive_gap,
+            d1[1].min_drive_gap
+        );
+        assert!((d0[1].min_back_gap - shift - d1[1].min_back_gap).abs() < 1e-12);
     }
 
     #[test]
