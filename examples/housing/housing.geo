@@ -14,8 +14,9 @@
 //             bolt_holes                           the six bolt-hole surfaces
 //   volume    housing
 //
-// Mesh: gmsh -3 -order 2 -format msh41 -clmax 40 housing.geo -o housing.msh
-// (-clmax sets the element size in mm; -setnumber cd/W/... change the design).
+// Mesh: gmsh -3 -order 2 -format msh41 -setnumber lc 40 housing.geo -o housing.msh
+// (lc is the largest element size in mm — the .geo sets Mesh.CharacteristicLengthMax
+// from it, which overrides -clmax; -setnumber cd/W/... change the design).
 
 SetFactory("OpenCASCADE");
 
@@ -32,6 +33,7 @@ DefineConstant[ bg = 95 ];      // gear boss outer radius
 DefineConstant[ hb = 40 ];      // boss projection outside the wall
 DefineConstant[ tf = 20 ];      // flange thickness
 DefineConstant[ rb = 11 ];      // bolt hole radius
+DefineConstant[ lc = 40 ];      // largest element size (-setnumber lc 25 refines)
 
 yb = -H / 2;                   // box bottom (the axes are at y = 0)
 
@@ -92,7 +94,7 @@ Physical Surface("gear_b") = {gb[]};
 Physical Surface("bolt_holes") = {bolts[]};
 Physical Volume("housing") = {1};
 
-Mesh.CharacteristicLengthMax = 40;
+Mesh.CharacteristicLengthMax = lc;
 Mesh.ElementOrder = 2;
 Mesh.HighOrderOptimize = 0;
 Mesh.SecondOrderLinear = 1;   // straight-edged tet10: the same geometry in every solver

@@ -248,3 +248,121 @@ fn validation_errors_name_the_key() {
         eprintln!("skipped: gmsh not found — forces CSV validation test NOT run");
     }
 }
+
+/// A single simply supported shaft (pins of 1e12 N/m at both ends, axial and
+/// torsional support at one), loaded at the mid-span disk "mid".
+fn write_shaft_case(dir: &Path, response: &str) -> PathBuf {
+    let text = format!(
+        "[[shaft]]\nname = \"s\"\nyoungs_modulus_gpa = 210.0\npoisson_ratio = 0.3\ndensity_kg_m3 = 7850.0\nmodes = 8\nelements_per_segment = 10\nsegments = [ {{ length_mm = 600.0, outer_diameter_mm = 40.0 }} ]\ndisks = [ {{ name = \"mid\", position_mm = 300.0, mass_kg = 5.0, polar_inertia_kg_m2 = 0.01, diametral_inertia_kg_m2 = 0.005 }} ]\nbearings = [\n  {{ name = \"a\", position_mm = 0.0, radial_stiffness_n_per_m = 1e12, axial_stiffness_n_per_m = 1e12, torsional_stiffness_nm_per_rad = 1e6 }},\n  {{ name = \"b\", position_mm = 600.0, radial_stiffness_n_per_m = 1e12 }},\n]\n[response]\n{response}"
+    );
+    let p = dir.join("shaft.toml");
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+fn channel<'a>(v: &'a serde_json::Value, node: &str, dir: &str) -> &'a serde_json::Value {
+    v["channels"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["node"] == node && c["direction"] == dir)
+        .unwrap()
+}
+
+/// Shaft response from the CLI, harmonic and from a CSV. Quasi-static checks
+/// (the force's 5 Hz is 1/40 of the first bending mode, ≈ 200 Hz): the two
+/// bearings share the mid-span force equally and their sum equals it — to
+/// (f/f₁)² ≈ 1e-3 for the harmonic amplitude; for the slowly ramped CSV force,
+/// whose ringing has decayed (ζ = 0.05, 0.5 s), to 1e-4.
+#[test]
+fn shaft_response_harmonic_and_csv() {
+    let dir = tempfile::tempdir().unwrap();
+    let case = write_shaft_case(
+        dir.path(),
+        "force_at = \"mid\"\nforce_direction = [0.0, 1.0, 0.0]\nharmonic_force_n = 1000.0\nmesh_frequency_hz = 5.0\ndamping_ratio = 0.05\nresidual_flexibility = true\n",
+    );
+    let out = bin()
+        .args(["response", case.to_str().unwrap(), "--json"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["shaft"], "s");
+    let ra = channel(&v, "a", "y")["harmonic_bearing_force_n"][0]
+        .as_f64()
+        .unwrap();
+    let rb = channel(&v, "b", "y")["harmonic_bearing_force_n"][0]
+        .as_f64()
+        .unwrap();
+    assert!(((ra + rb) / 1000.0 - 1.0).abs() < 2e-3, "{ra} + {rb}");
+    assert!((ra / rb - 1.0).abs() < 1e-6);
+    assert!(
+        channel(&v, "mid", "y")["harmonic_displacement_um"][0]
+            .as_f64()
+            .unwrap()
+            > 0.0
+    );
+
+    // A simulate-style CSV: the two halves' mesh forces, ramped over 0.2 s.
+    let mut s = String::from("time_s,mesh_force_1_n,mesh_force_2_n\n");
+    for j in 0..=2000 {
+        let t = j as f64 * 2.5e-4;
+        let r = (t / 0.2).min(1.0);
+        let w = 400.0 * (0.5 - 0.5 * (std::f64::consts::PI * r).cos());
+        s.push_str(&format!("{t:e},{w:e},{w:e}\n"));
+    }
+    let csv = dir.path().join("time_series.csv");
+    std::fs::write(&csv, s).unwrap();
+    let out = bin()
+        .args(["response", case.to_str().unwrap(), "--json", "--forces"])
+        .arg(&csv)
+        .arg("--out")
+        .arg(dir.path().join("r"))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(dir.path().join("r/shaft_response.csv")).unwrap();
+    let head: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let last: Vec<f64> = text
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .map(|x| x.parse().unwrap())
+        .collect();
+    let col = |name: &str| last[head.iter().position(|h| *h == name).unwrap()];
+    let (fa, fb) = (col("a_fy_n"), col("b_fy_n"));
+    assert!(((fa + fb) / 800.0 - 1.0).abs() < 1e-4, "{fa} + {fb}");
+    assert!(dir.path().join("r/summary.json").exists());
+}
+
+/// Bad shaft-response input: exit 2 and the key named.
+#[test]
+fn shaft_response_input_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    for (resp, key) in [
+        ("force_at = \"nope\"\nharmonic_force_n = 1.0\nmesh_frequency_hz = 5.0\n", "response.force_at"),
+        ("force_at = \"mid\"\nharmonic_force_n = 1.0\n", "response.mesh_frequency_hz"),
+        ("force_at = \"mid\"\nforce_direction = [0.0, 0.0, 0.0]\nharmonic_force_n = 1.0\nmesh_frequency_hz = 5.0\n", "response.force_direction"),
+        ("force_at = \"mid\"\nshaft = \"t\"\nharmonic_force_n = 1.0\nmesh_frequency_hz = 5.0\n", "response.shaft"),
+        ("force_at = \"mid\"\n", "response.forces_csv"),
+        ("force_at = \"mid\"\nforces_csv = \"x.csv\"\nharmonic_force_n = 1.0\nmesh_frequency_hz = 5.0\n", "response.harmonic_force_n"),
+    ] {
+        let case = write_shaft_case(dir.path(), resp);
+        let out = bin()
+            .args(["response", case.to_str().unwrap()])
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "{resp}: {}", String::from_utf8_lossy(&out.stderr));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(key), "{resp}: {err}");
+    }
+}

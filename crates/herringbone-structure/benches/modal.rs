@@ -83,6 +83,7 @@ fn bench(c: &mut Criterion) {
         zeta: vec![0.02; nm],
         inputs: chan.clone(),
         outputs: chan,
+        residual: Vec::new(),
     };
     let dt = 5e-5;
     let nt = 4000;

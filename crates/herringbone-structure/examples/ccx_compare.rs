@@ -1,12 +1,17 @@
 //! Housing modal analysis: herringbone against CalculiX on the same mesh.
 //!
 //! cargo run -p herringbone-structure --example ccx_compare -- MESH.msh WORKDIR [MODES]
+//! cargo run -p herringbone-structure --example ccx_compare -- --compare WORKDIR
 //!
 //! Builds the housing model (clamped `bolt_holes`, HT300, paper 001 Table 11),
 //! solves the lowest MODES (default 20) modes and reports time and peak memory
 //! (VmHWM), writes WORKDIR/housing.inp (same nodes, C3D10/C3D4, same clamps,
-//! *FREQUENCY) and, if `ccx` is on PATH, runs it under /usr/bin/time -v and
-//! compares the frequencies. The mesh must be in mm.
+//! *FREQUENCY) and WORKDIR/herringbone_hz.txt, and, if `ccx` is on PATH and
+//! HB_CCX is not `skip`, runs it under /usr/bin/time -v and compares the
+//! frequencies. `--compare WORKDIR` only compares WORKDIR/housing.dat (from a
+//! separate ccx run) with herringbone_hz.txt — scripts/compare_calculix.sh
+//! uses it to alternate the two solvers. HB_BLOCK sets the Lanczos block size.
+//! The mesh must be in mm.
 
 #![allow(clippy::needless_range_loop)]
 
@@ -35,11 +40,25 @@ fn vm_hwm_mb() -> f64 {
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
+    if args.len() == 3 && args[1] == "--compare" {
+        let work = std::path::Path::new(&args[2]);
+        let ours: Vec<f64> = std::fs::read_to_string(work.join("herringbone_hz.txt"))
+            .expect("herringbone_hz.txt")
+            .split_whitespace()
+            .map(|x| x.parse().expect("number"))
+            .collect();
+        compare(work, &ours);
+        return;
+    }
     if args.len() < 3 {
         eprintln!("usage: ccx_compare MESH.msh WORKDIR [MODES]");
         std::process::exit(2);
     }
     let modes_n: usize = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(20);
+    let block: usize = std::env::var("HB_BLOCK")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(EigenOptions::default().block_size);
     let work = std::path::Path::new(&args[2]);
     std::fs::create_dir_all(work).expect("workdir");
     let t0 = Instant::now();
@@ -58,6 +77,7 @@ fn main() {
         &EigenOptions {
             modes: modes_n,
             shift: Some(0.0),
+            block_size: block,
             ..Default::default()
         },
     )
@@ -65,12 +85,14 @@ fn main() {
     let t2 = Instant::now();
     let ours: Vec<f64> = (0..modes.count()).map(|k| modes.frequency_hz(k)).collect();
     println!(
-        "herringbone: {} nodes, {} elements, {} DOFs; read+assemble {:.2} s, eigen {:.2} s, total {:.2} s, peak RSS {:.0} MB, {} Lanczos steps, M-orth {:.1e}",
+        "herringbone: {} nodes, {} elements, {} DOFs; read+assemble {:.2} s, eigen {:.2} s (factor {:.2} s, Lanczos {:.2} s), total {:.2} s, peak RSS {:.0} MB, {} Lanczos steps, M-orth {:.1e}",
         h.mesh.nodes.len(),
         h.mesh.element_count(),
         h.map.n,
         (t1 - t0).as_secs_f64(),
         (t2 - t1).as_secs_f64(),
+        modes.factor_seconds,
+        modes.lanczos_seconds,
         (t2 - t0).as_secs_f64(),
         vm_hwm_mb(),
         modes.lanczos_steps,
@@ -114,6 +136,14 @@ fn main() {
     s.push_str("*BOUNDARY\nFIX,1,3\n");
     let _ = writeln!(s, "*STEP\n*FREQUENCY\n{modes_n}\n*END STEP");
     std::fs::write(work.join("housing.inp"), s).expect("inp");
+    let hz: Vec<String> = ours.iter().map(|f| format!("{f:.10e}")).collect();
+    std::fs::write(work.join("herringbone_hz.txt"), hz.join("\n")).expect("hz");
+    if std::env::var("HB_CCX")
+        .map(|v| v == "skip")
+        .unwrap_or(false)
+    {
+        return;
+    }
     // Run CalculiX if present.
     let ccx = std::process::Command::new("/usr/bin/time")
         .arg("-v")
@@ -153,6 +183,10 @@ fn main() {
         .trim()
         .to_string();
     println!("calculix: {wall}; {rss}");
+    compare(work, &ours);
+}
+
+fn compare(work: &std::path::Path, ours: &[f64]) {
     let dat = std::fs::read_to_string(work.join("housing.dat")).expect("housing.dat");
     // The eigenvalue table: MODE NO, EIGENVALUE, FREQUENCY (RAD/TIME), (CYCLES/TIME), ...
     let mut theirs = Vec::new();

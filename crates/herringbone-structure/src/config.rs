@@ -88,7 +88,7 @@ pub struct RawPoint {
     pub group: Option<String>,
 }
 
-#[derive(Deserialize, Debug, Clone)]
+#[derive(Deserialize, Debug, Clone, Default)]
 #[serde(deny_unknown_fields)]
 pub struct RawResponse {
     pub forces_csv: Option<String>,
@@ -105,6 +105,13 @@ pub struct RawResponse {
     pub mesh_frequency_hz: Option<f64>,
     pub harmonics: Option<i64>,
     pub hot_spots: Option<i64>,
+    pub residual_flexibility: Option<bool>,
+    // Shaft forced response (cases with [[shaft]] and no [housing]).
+    pub shaft: Option<String>,
+    pub force_at: Option<String>,
+    pub force_direction: Option<Vec<f64>>,
+    pub force_columns: Option<Vec<String>>,
+    pub harmonic_force_n: Option<f64>,
 }
 
 /// This stage's view of a case file.
@@ -356,7 +363,14 @@ pub fn run_gmsh(geo: &Path, size_mm: Option<f64>, order: i64, out: &Path) -> Res
         .arg("msh41")
         .arg("-bin");
     if let Some(s) = size_mm {
-        cmd.arg("-clmax").arg(format!("{s}"));
+        // examples/housing/housing.geo sets Mesh.CharacteristicLengthMax from
+        // its parameter `lc`, which overrides -clmax: set both, so the size
+        // applies to that .geo and to one without `lc`.
+        cmd.arg("-setnumber")
+            .arg("lc")
+            .arg(format!("{s}"))
+            .arg("-clmax")
+            .arg(format!("{s}"));
     }
     cmd.arg("-o").arg(out);
     let output = cmd.output().map_err(|e| {
@@ -388,6 +402,23 @@ pub struct ResponseCase {
     pub mesh_frequency_hz: Option<f64>,
     pub harmonics: usize,
     pub hot_spots: usize,
+    pub residual_flexibility: bool,
+    pub shaft: Option<ShaftLoad>,
+}
+
+/// Where and how a shaft is loaded: a force F(t)·e at a disk (or bearing) node.
+#[derive(Debug, Clone)]
+pub struct ShaftLoad {
+    /// The [[shaft]] name (None: the only shaft).
+    pub shaft: Option<String>,
+    /// Disk or bearing name where the force acts.
+    pub at: String,
+    /// Force vector per unit of the series (x, y, z): F(t)·direction.
+    pub direction: [f64; 3],
+    /// CSV columns summed into F(t) (with forces_csv).
+    pub columns: Vec<String>,
+    /// Amplitude (N) of a harmonic force at mesh_frequency_hz (no CSV).
+    pub harmonic_force: Option<f64>,
 }
 
 pub fn response(raw: &RawResponse, case_file: &str) -> Result<ResponseCase> {
@@ -445,7 +476,77 @@ pub fn response(raw: &RawResponse, case_file: &str) -> Result<ResponseCase> {
             ));
         }
     }
+    let shaft_keys = raw.shaft.is_some()
+        || raw.force_at.is_some()
+        || raw.force_direction.is_some()
+        || raw.force_columns.is_some()
+        || raw.harmonic_force_n.is_some();
+    let shaft = if shaft_keys {
+        let at = raw.force_at.clone().ok_or_else(|| {
+            Error::input(
+                "response.force_at",
+                "<missing>",
+                "the name of the disk (or bearing) where the shaft force acts",
+            )
+        })?;
+        let d = raw.force_direction.clone().unwrap_or(vec![0.0, 1.0, 0.0]);
+        if d.len() != 3 || d.iter().any(|v| !v.is_finite()) {
+            return Err(Error::input(
+                "response.force_direction",
+                format!("{d:?}"),
+                "three finite components [x, y, z]",
+            ));
+        }
+        let nrm = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+        if !(nrm > 0.0) {
+            return Err(Error::input(
+                "response.force_direction",
+                format!("{d:?}"),
+                "a non-zero vector",
+            ));
+        }
+        let columns = raw
+            .force_columns
+            .clone()
+            .unwrap_or_else(|| vec!["mesh_force_1_n".into(), "mesh_force_2_n".into()]);
+        if columns.is_empty() {
+            return Err(Error::input(
+                "response.force_columns",
+                "[]",
+                "at least one CSV column name",
+            ));
+        }
+        let harmonic_force = raw
+            .harmonic_force_n
+            .map(|v| check("response.harmonic_force_n", v).positive())
+            .transpose()?;
+        if harmonic_force.is_some() && raw.mesh_frequency_hz.is_none() {
+            return Err(Error::input(
+                "response.mesh_frequency_hz",
+                "<missing>",
+                "the frequency (Hz) of response.harmonic_force_n",
+            ));
+        }
+        if harmonic_force.is_some() && raw.forces_csv.is_some() {
+            return Err(Error::input(
+                "response.harmonic_force_n",
+                "given with response.forces_csv",
+                "one force input: a CSV time series or a harmonic amplitude",
+            ));
+        }
+        Some(ShaftLoad {
+            shaft: raw.shaft.clone(),
+            at,
+            direction: [d[0], d[1], d[2]],
+            columns,
+            harmonic_force,
+        })
+    } else {
+        None
+    };
     Ok(ResponseCase {
+        residual_flexibility: raw.residual_flexibility.unwrap_or(false),
+        shaft,
         forces_csv: raw.forces_csv.as_ref().map(|p| resolve(case_file, p)),
         damping,
         t_start: raw.t_start_s,
@@ -471,6 +572,36 @@ pub struct Forces {
 }
 
 pub fn read_forces(path: &Path, bearings: &[String]) -> Result<Forces> {
+    let names: Vec<String> = bearings
+        .iter()
+        .flat_map(|b| ["fx", "fy", "fz"].map(|ax| format!("{b}_{ax}_n")))
+        .collect();
+    let (time, cols) = read_columns(path, &names, "response.forces_csv")?;
+    let mut it = cols.into_iter();
+    let mut series = Vec::with_capacity(bearings.len());
+    for _ in bearings {
+        let (Some(x), Some(y), Some(z)) = (it.next(), it.next(), it.next()) else {
+            unreachable!("three columns per bearing were read");
+        };
+        series.push([x, y, z]);
+    }
+    Ok(Forces { time, series })
+}
+
+/// The shaft force F(t): the sum of the named columns of a CSV with a
+/// `time_s` column (a `herringbone simulate` time_series.csv by default).
+pub fn read_shaft_force(path: &Path, columns: &[String]) -> Result<(Vec<f64>, Vec<f64>)> {
+    let (time, cols) = read_columns(path, columns, "response.force_columns")?;
+    let mut f = vec![0.0; time.len()];
+    for c in &cols {
+        f.iter_mut().zip(c).for_each(|(a, b)| *a += b);
+    }
+    Ok((time, f))
+}
+
+/// Read `time_s` and the named columns (in that order) of a CSV; `key` is the
+/// case key named in a missing-column error.
+fn read_columns(path: &Path, names: &[String], key: &str) -> Result<(Vec<f64>, Vec<Vec<f64>>)> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
     let mut lines = text.lines().filter(|l| !l.trim().is_empty());
     let header: Vec<String> = lines
@@ -479,7 +610,7 @@ pub fn read_forces(path: &Path, bearings: &[String]) -> Result<Forces> {
             Error::input(
                 "response.forces_csv",
                 path.display(),
-                "an empty file; allowed: a CSV with header time_s,<bearing>_fx_n,...",
+                "an empty file; allowed: a CSV with a header time_s,...",
             )
         })?
         .split(',')
@@ -492,23 +623,18 @@ pub fn read_forces(path: &Path, bearings: &[String]) -> Result<Forces> {
             "the first column must be time_s",
         ));
     }
-    let mut cols = Vec::new();
-    for b in bearings {
-        let mut c = [0usize; 3];
-        for (d, ax) in ["fx", "fy", "fz"].iter().enumerate() {
-            let name = format!("{b}_{ax}_n");
-            c[d] = header.iter().position(|h| *h == name).ok_or_else(|| {
-                Error::input(
-                    "response.forces_csv",
-                    path.display(),
-                    format!("has no column {name}; columns: {}", header.join(",")),
-                )
-            })?;
-        }
-        cols.push(c);
+    let mut idx = Vec::with_capacity(names.len());
+    for name in names {
+        idx.push(header.iter().position(|h| h == name).ok_or_else(|| {
+            Error::input(
+                key,
+                format!("{} in {}", name, path.display()),
+                format!("a column of the CSV: {}", header.join(",")),
+            )
+        })?);
     }
     let mut time = Vec::new();
-    let mut series: Vec<[Vec<f64>; 3]> = vec![[Vec::new(), Vec::new(), Vec::new()]; bearings.len()];
+    let mut cols: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
     for (ln, l) in lines.enumerate() {
         let v: Vec<f64> = l
             .split(',')
@@ -538,10 +664,8 @@ pub fn read_forces(path: &Path, bearings: &[String]) -> Result<Forces> {
             }
         }
         time.push(v[0]);
-        for (b, c) in cols.iter().enumerate() {
-            for d in 0..3 {
-                series[b][d].push(v[c[d]]);
-            }
+        for (c, &i) in idx.iter().enumerate() {
+            cols[c].push(v[i]);
         }
     }
     if time.len() < 4 {
@@ -551,5 +675,5 @@ pub fn read_forces(path: &Path, bearings: &[String]) -> Result<Forces> {
             "at least 4 samples",
         ));
     }
-    Ok(Forces { time, series })
+    Ok((time, cols))
 }

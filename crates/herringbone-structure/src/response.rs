@@ -15,6 +15,18 @@
 //!
 //! The steady-state harmonic response to F̂ e^{iΩt} is
 //! û = Σ_k φ_k (φ_kᵀ F̂) / (ω_k² − Ω² + 2iζ_k ω_k Ω).
+//!
+//! Residual flexibility (static correction, optional): the N retained modes
+//! miss the quasi-static deflection of the discarded ones. With the static
+//! flexibility G (G = K⁻¹ for a supported structure; for a free one the
+//! elastic flexibility with inertia relief, see
+//! [`crate::eigen::residual_flexibility`]) the discarded modes contribute
+//! [G − Σ_{k≤N, ω_k>0} φ_k φ_kᵀ/ω_k²] F(t), exact in the limit where their
+//! ω_k ≫ the force's frequencies (Craig & Kurdila, *Fundamentals of
+//! Structural Dynamics*, 2nd ed., §14.5; equivalent to the mode-acceleration
+//! method). It enters as a matrix R (outputs × force channels): u += R F(t),
+//! u̇ += R Ḟ, ü += R F̈ (forces piecewise linear: Ḟ, F̈ by central
+//! differences), û += R F̂.
 
 /// Exponential of a 4×4 matrix (scaling and squaring, Taylor series).
 pub fn expm4(a: &[[f64; 4]; 4]) -> [[f64; 4]; 4] {
@@ -149,6 +161,9 @@ pub struct ModalBasis {
     pub inputs: Vec<Vec<f64>>,
     /// outputs[o][k] = (displacement channel o) · φ_k
     pub outputs: Vec<Vec<f64>>,
+    /// Residual flexibility R[o][c] (m/N) of the discarded modes between force
+    /// channel c and output o; empty = no static correction.
+    pub residual: Vec<Vec<f64>>,
 }
 
 /// Time histories of the modal coordinates and of the output channels.
@@ -206,9 +221,24 @@ impl ModalBasis {
                 })
                 .collect()
         };
-        let u = combine(&q);
-        let v = combine(&qd);
-        let a = combine(&qdd);
+        let mut u = combine(&q);
+        let mut v = combine(&qd);
+        let mut a = combine(&qdd);
+        if !self.residual.is_empty() && nt > 0 {
+            let (fd, fdd) = derivatives(forces, dt);
+            for (o, row) in self.residual.iter().enumerate() {
+                for (c, &r) in row.iter().enumerate() {
+                    if r == 0.0 {
+                        continue;
+                    }
+                    for j in 0..nt {
+                        u[o][j] += r * forces[c][j];
+                        v[o][j] += r * fd[c][j];
+                        a[o][j] += r * fdd[c][j];
+                    }
+                }
+            }
+        }
         TimeResponse {
             dt,
             q,
@@ -239,16 +269,48 @@ impl ModalBasis {
         }
         self.outputs
             .iter()
-            .map(|row| {
+            .enumerate()
+            .map(|(o, row)| {
                 let (mut r, mut i) = (0.0, 0.0);
                 for (k, &w) in row.iter().enumerate() {
                     r += w * qk[k].0;
                     i += w * qk[k].1;
                 }
+                if let Some(res) = self.residual.get(o) {
+                    for (c, &(fr, fi)) in f_hat.iter().enumerate() {
+                        r += res[c] * fr;
+                        i += res[c] * fi;
+                    }
+                }
                 (r, i)
             })
             .collect()
     }
+}
+
+/// First and second time derivatives of sampled series (central differences
+/// inside, one-sided at the ends; zero for fewer than 3 samples).
+fn derivatives(forces: &[Vec<f64>], dt: f64) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
+    let d = forces
+        .iter()
+        .map(|f| {
+            let n = f.len();
+            let mut d1 = vec![0.0; n];
+            let mut d2 = vec![0.0; n];
+            if n >= 3 {
+                for j in 1..n - 1 {
+                    d1[j] = (f[j + 1] - f[j - 1]) / (2.0 * dt);
+                    d2[j] = (f[j + 1] - 2.0 * f[j] + f[j - 1]) / (dt * dt);
+                }
+                d1[0] = (f[1] - f[0]) / dt;
+                d1[n - 1] = (f[n - 1] - f[n - 2]) / dt;
+                d2[0] = d2[1];
+                d2[n - 1] = d2[n - 2];
+            }
+            (d1, d2)
+        })
+        .collect::<Vec<_>>();
+    d.into_iter().unzip()
 }
 
 /// Single-sided amplitude spectrum (Hann window, amplitude-corrected so a

@@ -411,11 +411,45 @@ pub fn housing_response(
         .enumerate()
         .map(|(k, &w)| rc.damping.ratio(k, w))
         .collect();
+    // Residual flexibility: load vectors of the force channels, their static
+    // correction vectors, and the matrix R (outputs × channels).
+    let residual_vectors: Vec<Vec<f64>> = if rc.residual_flexibility {
+        let loads: Vec<Vec<f64>> = h
+            .bearings
+            .iter()
+            .flat_map(|br| br.rows.iter())
+            .map(|row| {
+                let mut f = vec![0.0; h.map.n];
+                for t in row {
+                    f[t.dof as usize] += t.coef;
+                }
+                f
+            })
+            .collect();
+        crate::eigen::residual_flexibility(&h.k, &h.m, modes, &loads)?
+    } else {
+        Vec::new()
+    };
+    let residual: Vec<Vec<f64>> = if residual_vectors.is_empty() {
+        Vec::new()
+    } else {
+        point_rows
+            .iter()
+            .flat_map(|(_, rows)| rows.iter())
+            .map(|row| {
+                residual_vectors
+                    .iter()
+                    .map(|r| row.iter().map(|t| t.coef * r[t.dof as usize]).sum())
+                    .collect()
+            })
+            .collect()
+    };
     let basis = ModalBasis {
         omega,
         zeta,
         inputs,
         outputs,
+        residual,
     };
     let mut tr = basis.time_response(&fser, dt);
     for v in [
@@ -483,12 +517,19 @@ pub fn housing_response(
             });
         }
     }
-    // Stress: modal centroid stresses, then σ(t) = Σ q_k(t) S_k per element.
+    // Stress: modal centroid stresses, then σ(t) = Σ q_k(t) S_k per element;
+    // with residual flexibility the static-correction shapes r_c join the
+    // modes with the window's forces F_c(t) as their coordinates.
     let ne = h.mesh.element_count();
     let modal_stress: Vec<Vec<[f64; 6]>> = (0..nm)
         .map(|k| centroid_stress(h, modes.vector(k)))
+        .chain(residual_vectors.iter().map(|r| centroid_stress(h, r)))
         .collect();
-    let q = &tr.q;
+    let mut q: Vec<&[f64]> = tr.q.iter().map(|v| v.as_slice()).collect();
+    if !residual_vectors.is_empty() {
+        q.extend(fhat_src.iter().map(|v| v.as_slice()));
+    }
+    let nm = q.len();
     let per_el: Vec<(f64, usize)> = (0..ne)
         .into_par_iter()
         .map(|e| {
@@ -586,4 +627,257 @@ pub fn housing_response(
         mesh_frequency_hz: fm,
         point_nodes,
     })
+}
+
+/// One shaft output channel: a disk or bearing node, one direction.
+pub struct ShaftChannel {
+    pub name: String,
+    pub direction: char,
+    /// Displacement history (m; empty for a harmonic-only run).
+    pub displacement: Vec<f64>,
+    /// Bearing force on the housing k u + c u̇ (N; bearings only).
+    pub reaction: Vec<f64>,
+    /// Steady-state displacement amplitude at h·f_m, h = 1..H (m).
+    pub harmonic_displacement_m: Vec<f64>,
+    /// Steady-state bearing force amplitude at h·f_m (N; bearings only).
+    pub harmonic_reaction_n: Vec<f64>,
+    pub is_bearing: bool,
+}
+
+pub struct ShaftResponse {
+    pub shaft: String,
+    pub load_node_position: f64,
+    pub time: Vec<f64>,
+    pub dt: f64,
+    pub force: Vec<f64>,
+    pub channels: Vec<ShaftChannel>,
+    pub mesh_frequency_hz: Option<f64>,
+}
+
+/// Forced response of a shaft to a force F(t)·e at a disk or bearing node, by
+/// modal superposition (same integrator, damping and optional residual
+/// flexibility as the housing). Bearing forces on the housing are
+/// k_d u_d + c_d u̇_d per direction at the bearing node (the bearing dampers
+/// act there; in the modal equations damping is the modal ratio only).
+/// `force`: (time, F) from a CSV, or None for a harmonic-only run
+/// (`load.harmonic_force`).
+pub fn shaft_response(
+    sm: &ShaftModal,
+    sc: &ShaftCase,
+    rc: &ResponseCase,
+    load: &crate::config::ShaftLoad,
+    force: Option<(&[f64], &[f64])>,
+) -> Result<ShaftResponse> {
+    use crate::beam::Shaft;
+    let model = &sm.model;
+    let modes = &sm.modes;
+    let n = model.k.n;
+    let nm = modes.count();
+    let shaft = &sc.shaft;
+    let node_of = |name: &str| -> Option<usize> {
+        shaft
+            .disks
+            .iter()
+            .find(|d| d.name == name)
+            .map(|d| d.position)
+            .or_else(|| {
+                shaft
+                    .bearings
+                    .iter()
+                    .find(|b| b.name == name)
+                    .map(|b| b.position)
+            })
+            .map(|p| Shaft::node_at(&model.z, p))
+    };
+    let at = node_of(&load.at).ok_or_else(|| {
+        let names: Vec<&str> = shaft
+            .disks
+            .iter()
+            .map(|d| d.name.as_str())
+            .chain(shaft.bearings.iter().map(|b| b.name.as_str()))
+            .collect();
+        Error::input(
+            "response.force_at",
+            format!("\"{}\"", load.at),
+            format!(
+                "a disk or bearing of shaft \"{}\": {}",
+                shaft.name,
+                names.join(", ")
+            ),
+        )
+    })?;
+    let mut fvec = vec![0.0; n];
+    for d in 0..3 {
+        fvec[6 * at + d] = load.direction[d];
+    }
+    let inputs = vec![(0..nm)
+        .map(|k| dot3(modes.vector(k), &fvec))
+        .collect::<Vec<f64>>()];
+    // Output DOFs: every disk, then every bearing, x, y, z.
+    let mut outs: Vec<(String, usize, bool, usize)> = Vec::new(); // (name, node, bearing?, index)
+    for d in &shaft.disks {
+        outs.push((
+            d.name.clone(),
+            Shaft::node_at(&model.z, d.position),
+            false,
+            0,
+        ));
+    }
+    for (bi, b) in shaft.bearings.iter().enumerate() {
+        outs.push((
+            b.name.clone(),
+            Shaft::node_at(&model.z, b.position),
+            true,
+            bi,
+        ));
+    }
+    let out_dofs: Vec<usize> = outs
+        .iter()
+        .flat_map(|o| (0..3).map(move |d| 6 * o.1 + d))
+        .collect();
+    let outputs: Vec<Vec<f64>> = out_dofs
+        .iter()
+        .map(|&i| (0..nm).map(|k| modes.vector(k)[i]).collect())
+        .collect();
+    let residual = if rc.residual_flexibility {
+        let r = crate::eigen::residual_flexibility(&model.k, &model.m, modes, &[fvec.clone()])?;
+        out_dofs.iter().map(|&i| vec![r[0][i]]).collect()
+    } else {
+        Vec::new()
+    };
+    let omega: Vec<f64> = modes
+        .eigenvalues
+        .iter()
+        .map(|l| l.max(0.0).sqrt())
+        .collect();
+    let zeta: Vec<f64> = omega
+        .iter()
+        .enumerate()
+        .map(|(k, &w)| rc.damping.ratio(k, w))
+        .collect();
+    let basis = ModalBasis {
+        omega,
+        zeta,
+        inputs,
+        outputs,
+        residual,
+    };
+    // Time response (CSV force): uniform resampling, from rest at the CSV's
+    // first sample, then the window [t_start, t_end].
+    let (mut time, mut dt, mut fwin) = (Vec::new(), 0.0, Vec::new());
+    let mut tr_u: Vec<Vec<f64>> = vec![Vec::new(); out_dofs.len()];
+    let mut tr_v: Vec<Vec<f64>> = vec![Vec::new(); out_dofs.len()];
+    if let Some((t, f)) = force {
+        let nsrc = t.len();
+        let (t_first, t_last) = (t[0], t[nsrc - 1]);
+        let t0 = rc.t_start.unwrap_or(t_first).max(t_first);
+        let t1 = rc.t_end.unwrap_or(t_last).min(t_last);
+        if !(t1 > t0) {
+            return Err(Error::input(
+                "response.t_start_s",
+                t0,
+                format!("the window must lie inside the CSV's time range [{t_first}, {t_last}]"),
+            ));
+        }
+        let dt_src = (t_last - t_first) / (nsrc - 1) as f64;
+        let nt = (((t1 - t0) / dt_src).round() as usize + 1).max(4);
+        dt = (t1 - t0) / (nt - 1) as f64;
+        let nlead = ((t0 - t_first) / dt).floor().max(0.0) as usize;
+        let interp = |x: f64| -> f64 {
+            let i = t.partition_point(|&s| s <= x).clamp(1, nsrc - 1);
+            let s = ((x - t[i - 1]) / (t[i] - t[i - 1])).clamp(0.0, 1.0);
+            f[i - 1] + s * (f[i] - f[i - 1])
+        };
+        let series: Vec<f64> = (0..nlead + nt)
+            .map(|j| interp(t0 + dt * (j as f64 - nlead as f64)))
+            .collect();
+        let mut tr = basis.time_response(std::slice::from_ref(&series), dt);
+        for v in [&mut tr.u, &mut tr.v] {
+            for s in v.iter_mut() {
+                s.drain(..nlead);
+            }
+        }
+        tr_u = tr.u;
+        tr_v = tr.v;
+        fwin = series[nlead..].to_vec();
+        time = (0..nt).map(|j| t0 + dt * j as f64).collect();
+    }
+    // Steady-state harmonics.
+    let fm = rc.mesh_frequency_hz;
+    let nh = if load.harmonic_force.is_some() {
+        1
+    } else if fm.is_some() && force.is_some() {
+        rc.harmonics
+    } else {
+        0
+    };
+    let mut harm: Vec<Vec<(f64, f64)>> = Vec::new(); // [h][o]
+    let mut omegas = Vec::new();
+    if let Some(f) = fm {
+        for hh in 1..=nh {
+            let om = 2.0 * std::f64::consts::PI * f * hh as f64;
+            let fh = match load.harmonic_force {
+                Some(a) => (a, 0.0),
+                None => fourier_amplitude(&fwin, dt, om),
+            };
+            harm.push(basis.harmonic(&[fh], om));
+            omegas.push(om);
+        }
+    }
+    let mut channels = Vec::new();
+    for (oi, (name, _node, is_bearing, bi)) in outs.iter().enumerate() {
+        for (d, dc) in ['x', 'y', 'z'].iter().enumerate() {
+            let o = 3 * oi + d;
+            let (kd, cd) = if *is_bearing {
+                let b = &shaft.bearings[*bi];
+                (b.stiffness[d], b.damping[d])
+            } else {
+                (0.0, 0.0)
+            };
+            let reaction: Vec<f64> = if *is_bearing {
+                tr_u[o]
+                    .iter()
+                    .zip(&tr_v[o])
+                    .map(|(u, v)| kd * u + cd * v)
+                    .collect()
+            } else {
+                Vec::new()
+            };
+            let hd: Vec<f64> = harm.iter().map(|h| h[o].0.hypot(h[o].1)).collect();
+            let hr: Vec<f64> = if *is_bearing {
+                harm.iter()
+                    .zip(&omegas)
+                    .map(|(h, om)| {
+                        // (k + iΩc)(ur + i ui)
+                        let (ur, ui) = h[o];
+                        (kd * ur - om * cd * ui).hypot(kd * ui + om * cd * ur)
+                    })
+                    .collect()
+            } else {
+                Vec::new()
+            };
+            channels.push(ShaftChannel {
+                name: name.clone(),
+                direction: *dc,
+                displacement: tr_u[o].clone(),
+                reaction,
+                harmonic_displacement_m: hd,
+                harmonic_reaction_n: hr,
+                is_bearing: *is_bearing,
+            });
+        }
+    }
+    Ok(ShaftResponse {
+        shaft: shaft.name.clone(),
+        load_node_position: model.z[at],
+        time,
+        dt,
+        force: fwin,
+        channels,
+        mesh_frequency_hz: fm,
+    })
+}
+
+fn dot3(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }

@@ -13,6 +13,7 @@ fn sdof(omega: f64, zeta: f64) -> ModalBasis {
         zeta: vec![zeta],
         inputs: vec![vec![1.0]],
         outputs: vec![vec![1.0]],
+        residual: Vec::new(),
     }
 }
 
