@@ -1041,7 +1041,11 @@ impl Dp54 {
         let atol = &self.atol[..n];
         let mut err = 0.0;
         for i in 0..n {
-            let sc = atol[i] + y[i].abs().max(y_new[i].abs()) * rtol;
+            // max(|y|, |y_new|) by comparison: f64::max's NaN handling costs
+            // instructions per component, and a NaN makes err NaN (a rejection)
+            // either way.
+            let (ya, yb) = (y[i].abs(), y_new[i].abs());
+            let sc = atol[i] + (if ya > yb { ya } else { yb }) * rtol;
             let e = h
                 * (E[0] * k0[i]
                     + E[2] * k2[i]
