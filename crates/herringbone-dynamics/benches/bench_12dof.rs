@@ -46,6 +46,19 @@ fn bench(c: &mut Criterion) {
             black_box(run_rms(&mut m, black_box(&dp54)).unwrap())
         })
     });
+    // The same solves landing on the switching instants (run.locate_switching).
+    for (name, base) in [("rust_rk4_located", &rk4), ("rust_dp54_located", &dp54)] {
+        let s = RunSettings {
+            locate_switching: true,
+            ..base.clone()
+        };
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                let mut m = model.clone();
+                black_box(run_rms(&mut m, black_box(&s)).unwrap())
+            })
+        });
+    }
     g.finish();
 }
 
