@@ -324,22 +324,23 @@ fn run_shaft(case: &Case, args: &Args, v: &config::View) -> Result<Output, Error
                 None => format!("{:.3e}", u * 1e6),
             })
             .collect();
+        // A harmonic-only run has no time history: no peaks or means.
+        let timed = !c.displacement.is_empty();
+        let dash = |show: bool, v: f64| {
+            if show {
+                format!("{v:.4e}")
+            } else {
+                "-".to_string()
+            }
+        };
         let _ = writeln!(
             text,
-            "{:<10} {:>3} {:>14.4e} {:>16} {:>16} {:>18}",
+            "{:<10} {:>3} {:>14} {:>16} {:>16} {:>18}",
             c.name,
             c.direction,
-            pd * 1e6,
-            if c.is_bearing {
-                format!("{pr:.4e}")
-            } else {
-                "-".into()
-            },
-            if c.is_bearing {
-                format!("{mr:.4e}")
-            } else {
-                "-".into()
-            },
+            dash(timed, pd * 1e6),
+            dash(timed && c.is_bearing, pr),
+            dash(timed && c.is_bearing, mr),
             harm.join(", ")
         );
         let mut j = json!({
