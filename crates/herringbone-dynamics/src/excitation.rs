@@ -94,13 +94,21 @@ impl PhaseTable {
     /// `tab[i] + w (tab[i+1] − tab[i])`.
     #[inline(always)]
     pub fn at_fraction(&self, fr: f64) -> f64 {
+        self.at_fraction_fma::<false>(fr)
+    }
+
+    /// [`PhaseTable::at_fraction`], with the interpolation as one fused
+    /// multiply-add if `FMA` (only from code running on FMA hardware: see
+    /// `herringbone_ode::mul_add_if`).
+    #[inline(always)]
+    pub fn at_fraction_fma<const FMA: bool>(&self, fr: f64) -> f64 {
         let xt = fr * self.nf;
         // C's `(int) xt` (truncation; `as` saturates, NaN → 0) clamped to the
         // last interval.
         let i = (xt as i32).clamp(0, self.last);
         let w = xt - i as f64;
         let ab = &self.values[i as usize..i as usize + 2];
-        ab[0] + w * (ab[1] - ab[0])
+        herringbone_ode::mul_add_if(FMA, w, ab[1] - ab[0], ab[0])
     }
 
     /// Multiply every sample by `s`.
@@ -119,6 +127,15 @@ impl PhaseTable {
 #[inline(always)]
 pub fn phase_fraction(t: f64, inv_tm: f64, offset: f64) -> f64 {
     let ph = t * inv_tm + offset;
+    ph - ph.floor()
+}
+
+/// [`phase_fraction`] with no offset: the same value as with offset 0 (adding
+/// 0.0 only turns a −0 phase into +0, and both give the fraction +0), one
+/// addition fewer.
+#[inline(always)]
+pub fn phase_fraction0(t: f64, inv_tm: f64) -> f64 {
+    let ph = t * inv_tm;
     ph - ph.floor()
 }
 

@@ -21,7 +21,7 @@
 //! impact can be staggered by a fraction of the mesh period (`stagger`), which
 //! breaks the halves' symmetry as manufacturing would.
 
-use crate::excitation::{phase_fraction, ImpactPulse, PhaseTable, Pulse};
+use crate::excitation::{phase_fraction, phase_fraction0, ImpactPulse, PhaseTable, Pulse};
 use crate::sim::{GearModel, MeshState};
 use herringbone_core::{check, Error, Result};
 use herringbone_ode::OdeSystem;
@@ -246,8 +246,14 @@ impl Model12 {
     /// k_m and F_s of both halves at time t.
     #[inline(always)]
     fn excitation(&self, t: f64) -> (f64, f64, f64, f64) {
-        let fr = phase_fraction(t, self.inv_tm, 0.0);
-        let km1 = self.table.at_fraction(fr);
+        self.excitation_fma::<false>(t)
+    }
+
+    /// [`Model12::excitation`], the table interpolation fused if `FMA`.
+    #[inline(always)]
+    fn excitation_fma<const FMA: bool>(&self, t: f64) -> (f64, f64, f64, f64) {
+        let fr = phase_fraction0(t, self.inv_tm);
+        let km1 = self.table.at_fraction_fma::<FMA>(fr);
         let fs1 = self.pulse.at(fr);
         if !self.halves_differ {
             (km1, fs1, km1, fs1)
@@ -256,9 +262,69 @@ impl Model12 {
             (
                 km1,
                 fs1,
-                self.table_right.at_fraction(fr2),
+                self.table_right.at_fraction_fma::<FMA>(fr2),
                 self.pulse_right.at(fr2),
             )
+        }
+    }
+
+    /// The equations of motion; with `FMA`, every `a b + c` is one fused
+    /// multiply-add (the contraction gcc applies to the C reference), else two
+    /// roundings in the order the equations are written.
+    #[inline(always)]
+    fn rhs_impl<const FMA: bool>(&self, t: f64, y: &[f64], dy: &mut [f64]) {
+        let fmadd = |a: f64, b: f64, c: f64| herringbone_ode::mul_add_if(FMA, a, b, c);
+        let y: &[f64; 24] = y.try_into().expect("12-DOF state has 24 entries");
+        let dy: &mut [f64; 24] = dy.try_into().expect("12-DOF derivative has 24 entries");
+        let p = &self.params;
+        let (km1, fs1, km2, fs2) = self.excitation_fma::<FMA>(t);
+        let (cb, sbd, rp, rg, b) = (self.cb, self.sb_delta, p.R_p, p.R_g, p.half_backlash_m);
+        let (q, v) = y.split_at(12);
+        // cb (x0 − x3 + R_p x2 − R_g x5) ± sb (x1 − x4) of one half's q or v.
+        let mesh = |x: &[f64], sign: f64| {
+            let s = fmadd(-rg, x[5], fmadd(rp, x[2], x[0] - x[3]));
+            fmadd(cb, s, sign * sbd * (x[1] - x[4]))
+        };
+        let d1 = mesh(&q[..6], 1.0);
+        let dd1 = mesh(&v[..6], 1.0);
+        let d2 = mesh(&q[6..], -1.0);
+        let dd2 = mesh(&v[6..], -1.0);
+        let w1 = fmadd(p.c_m, dd1, km1 * dead_zone(d1, b));
+        let w2 = fmadd(p.c_m, dd2, km2 * dead_zone(d2, b));
+        let pz = fmadd(p.c_pz12, v[1] - v[7], p.k_pz12 * (q[1] - q[7]));
+        let gz = fmadd(p.c_gz12, v[4] - v[10], p.k_gz12 * (q[4] - q[10]));
+        let (tq_p1, tq_g1) = (fmadd(-fs1, rp, p.T_p), fmadd(fs1, rg, -p.T_g));
+        let (tq_p2, tq_g2) = (fmadd(-fs2, rp, p.T_p), fmadd(fs2, rg, -p.T_g));
+        let (fy1, fz1, fy2, fz2) = (cb * w1, self.sb * w1, cb * w2, -self.sb * w2);
+        // Generalised forces from the meshes and torques: every equation then
+        // reads ((F − c v) − k q + G) / m, in the order the equations above are
+        // written, with G the gear's axial coupling (rows 4 and 10 only).
+        let f = [
+            -fy1,
+            -fz1 - pz,
+            fmadd(-fy1, rp, tq_p1),
+            fy1,
+            fz1,
+            fmadd(fy1, rg, tq_g1),
+            -fy2,
+            -fz2 + pz,
+            fmadd(-fy2, rp, tq_p2),
+            fy2,
+            fz2,
+            fmadd(fy2, rg, tq_g2),
+        ];
+        let (dq, a) = dy.split_at_mut(12);
+        dq.copy_from_slice(v);
+        let (c, k, inv) = (&self.c_dof, &self.k_dof, &self.inv_dof);
+        for i in 0..12 {
+            let mut s = fmadd(-k[i], q[i], fmadd(-c[i], v[i], f[i]));
+            // Unrolled, these are constants: only two rows add the coupling.
+            if i == 4 {
+                s -= gz;
+            } else if i == 10 {
+                s += gz;
+            }
+            a[i] = s * inv[i];
         }
     }
 
@@ -334,48 +400,12 @@ impl OdeSystem for Model12 {
     // only gets those instructions where it is inlined into them.
     #[inline(always)]
     fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
-        let y: &[f64; 24] = y.try_into().expect("12-DOF state has 24 entries");
-        let dy: &mut [f64; 24] = dy.try_into().expect("12-DOF derivative has 24 entries");
-        let p = &self.params;
-        let (km1, fs1, km2, fs2) = self.excitation(t);
-        let (cb, rp, rg, b) = (self.cb, p.R_p, p.R_g, p.half_backlash_m);
-        let (q, v) = y.split_at(12);
-        let d1 = cb * (q[0] - q[3] + rp * q[2] - rg * q[5]) + self.sb_delta * (q[1] - q[4]);
-        let dd1 = cb * (v[0] - v[3] + rp * v[2] - rg * v[5]) + self.sb_delta * (v[1] - v[4]);
-        let d2 = cb * (q[6] - q[9] + rp * q[8] - rg * q[11]) - self.sb_delta * (q[7] - q[10]);
-        let dd2 = cb * (v[6] - v[9] + rp * v[8] - rg * v[11]) - self.sb_delta * (v[7] - v[10]);
-        let w1 = p.c_m * dd1 + km1 * dead_zone(d1, b);
-        let w2 = p.c_m * dd2 + km2 * dead_zone(d2, b);
-        let pz = p.c_pz12 * (v[1] - v[7]) + p.k_pz12 * (q[1] - q[7]);
-        let gz = p.c_gz12 * (v[4] - v[10]) + p.k_gz12 * (q[4] - q[10]);
-        let (tq_p1, tq_g1) = (p.T_p - fs1 * rp, fs1 * rg - p.T_g);
-        let (tq_p2, tq_g2) = (p.T_p - fs2 * rp, fs2 * rg - p.T_g);
-        // Generalised forces from the meshes, torques and axial couplings: every
-        // equation then reads ((F − c v) − k q + G) / m, evaluated in the order
-        // the equations above are written (G: the gear coupling, added last; the
-        // zero G of the other rows adds nothing).
-        let (fy1, fz1, fy2, fz2) = (cb * w1, self.sb * w1, cb * w2, -self.sb * w2);
-        let f = [
-            -fy1,
-            -fz1 - pz,
-            -fy1 * rp + tq_p1,
-            fy1,
-            fz1,
-            fy1 * rg + tq_g1,
-            -fy2,
-            -fz2 + pz,
-            -fy2 * rp + tq_p2,
-            fy2,
-            fz2,
-            fy2 * rg + tq_g2,
-        ];
-        let g = [0.0, 0.0, 0.0, 0.0, -gz, 0.0, 0.0, 0.0, 0.0, 0.0, gz, 0.0];
-        let (dq, a) = dy.split_at_mut(12);
-        dq.copy_from_slice(v);
-        let (c, k, inv) = (&self.c_dof, &self.k_dof, &self.inv_dof);
-        for i in 0..12 {
-            a[i] = (f[i] - c[i] * v[i] - k[i] * q[i] + g[i]) * inv[i];
-        }
+        self.rhs_impl::<false>(t, y, dy)
+    }
+
+    #[inline(always)]
+    fn rhs_fma(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
+        self.rhs_impl::<true>(t, y, dy)
     }
 
     fn switching_count(&self) -> usize {

@@ -16,19 +16,70 @@ pub mod rk;
 /// `-march=native`; without this a Rust build for the default target runs SSE2
 /// code with half the vector width, two-operand forms and a library call for every
 /// `floor`. Results are bitwise the same either way: Rust never contracts
-/// `a * b + c` into an FMA, so only the instruction encoding changes.
+/// `a * b + c` into an FMA, so only the instruction encoding changes (for the
+/// fused variant see [`with_native_isa_fma`]).
 #[inline(always)]
 pub fn with_native_isa<R>(f: impl FnOnce() -> R) -> R {
     #[cfg(target_arch = "x86_64")]
     {
-        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-        {
+        if has_v3() {
             // SAFETY: the CPU has just been checked for every feature `x86_64_v3`
             // is compiled with.
             return unsafe { x86_64_v3(f) };
         }
     }
     f()
+}
+
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn has_v3() -> bool {
+    std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+}
+
+/// As [`with_native_isa`], running `fused(state)` in the copy compiled with FMA
+/// and `plain(state)` otherwise (typically the same loop instantiated with a
+/// `const FMA: bool` of `true` and `false`, so that the flag is a compile-time
+/// constant in each copy; a plain `bool` argument was not folded by LLVM). The
+/// integrators' fused copy evaluates `a * b + c` as one fused multiply-add
+/// ([`mul_add_if`]) and calls [`OdeSystem::rhs_fma`], as gcc's default
+/// contraction (`-ffp-contract=fast`) does in the reference C. The portable
+/// copy never reaches `f64::mul_add` (a slow library call
+/// without FMA hardware). Results are therefore bit-reproducible per
+/// instruction set only: with and without FMA they differ in the last bits
+/// (rounding once instead of twice), well inside any integration tolerance.
+#[inline(always)]
+pub fn with_native_isa_fma<T, R>(
+    state: T,
+    plain: impl FnOnce(T) -> R,
+    fused: impl FnOnce(T) -> R,
+) -> R {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if has_v3() {
+            // SAFETY: as in `with_native_isa`.
+            return unsafe {
+                x86_64_v3(
+                    #[inline(always)]
+                    move || fused(state),
+                )
+            };
+        }
+    }
+    let _ = &fused;
+    plain(state)
+}
+
+/// `a * b + c`, fused (one rounding) if `fma`, else two roundings. Only pass
+/// `true` from code running under [`with_native_isa_fma`]'s `true` branch (or
+/// otherwise known to run on FMA hardware).
+#[inline(always)]
+pub fn mul_add_if(fma: bool, a: f64, b: f64, c: f64) -> f64 {
+    if fma {
+        a.mul_add(b, c)
+    } else {
+        a * b + c
+    }
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -46,6 +97,15 @@ pub trait OdeSystem {
 
     /// Write f(t, y) into `dydt` (both of length [`OdeSystem::dim`]).
     fn rhs(&mut self, t: f64, y: &[f64], dydt: &mut [f64]);
+
+    /// [`OdeSystem::rhs`] for callers compiled with FMA (the integrators' copy
+    /// under [`with_native_isa_fma`]): an implementation may evaluate its
+    /// products and sums with `f64::mul_add` here. The default is
+    /// [`OdeSystem::rhs`]. Only ever called on FMA hardware.
+    #[inline(always)]
+    fn rhs_fma(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) {
+        self.rhs(t, y, dydt)
+    }
 
     /// Write the Jacobian ∂f/∂y at (t, y) into `jac`, row-major `dim × dim`
     /// (`jac[i * dim + j] = ∂f_i/∂y_j`), and return `true`; or return `false`

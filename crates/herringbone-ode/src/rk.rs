@@ -19,8 +19,19 @@
 // chains would hide the formulas without being faster.
 #![allow(clippy::needless_range_loop)]
 
-use crate::OdeSystem;
+use crate::{mul_add_if, OdeSystem};
 use herringbone_core::{Error, Result};
+
+/// f(t, y) through [`OdeSystem::rhs_fma`] in the FMA copy of a loop, else
+/// [`OdeSystem::rhs`].
+#[inline(always)]
+fn eval<S: OdeSystem + ?Sized>(sys: &mut S, fma: bool, t: f64, y: &[f64], dydt: &mut [f64]) {
+    if fma {
+        sys.rhs_fma(t, y, dydt)
+    } else {
+        sys.rhs(t, y, dydt)
+    }
+}
 
 /// Fixed-step classical RK4 with its stage workspace.
 #[derive(Debug, Clone)]
@@ -212,13 +223,20 @@ impl Rk4 {
     #[inline]
     pub fn step<S: OdeSystem + ?Sized>(&mut self, sys: &mut S, t: f64, h: f64, y: &mut [f64]) {
         sys.rhs(t, y, &mut self.k1[..self.n]);
-        self.finish_step(sys, t, h, y);
+        self.finish_step(sys, false, t, h, y);
     }
 
     /// Stages 2–4 and the update, with stage 1 (f(t, y)) already in
     /// [`Rk4::derivative`]'s buffer.
     #[inline(always)]
-    fn finish_step<S: OdeSystem + ?Sized>(&mut self, sys: &mut S, t: f64, h: f64, y: &mut [f64]) {
+    fn finish_step<S: OdeSystem + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        fma: bool,
+        t: f64,
+        h: f64,
+        y: &mut [f64],
+    ) {
         let n = self.n;
         let (k1, k2, k3, k4, yt) = (
             &self.k1[..n],
@@ -230,13 +248,13 @@ impl Rk4 {
         let y = &mut y[..n];
         let h2 = 0.5 * h;
         let h6 = h / 6.0;
-        axpy_into(yt, y, h2, k1);
-        sys.rhs(t + h2, yt, k2);
-        axpy_into(yt, y, h2, k2);
-        sys.rhs(t + h2, yt, k3);
-        axpy_into(yt, y, h, k3);
-        sys.rhs(t + h, yt, k4);
-        rk4_combine(y, h6, k1, k2, k3, k4);
+        axpy_into(fma, yt, y, h2, k1);
+        eval(sys, fma, t + h2, yt, k2);
+        axpy_into(fma, yt, y, h2, k2);
+        eval(sys, fma, t + h2, yt, k3);
+        axpy_into(fma, yt, y, h, k3);
+        eval(sys, fma, t + h, yt, k4);
+        rk4_combine(fma, y, h6, k1, k2, k3, k4);
     }
 
     /// Integrate `n_steps` steps of size `h` from `t0` (step `k` starts at
@@ -268,14 +286,20 @@ impl Rk4 {
         }
         if self.locate && (sys.switching_count() > 0 || sys.next_time_event(t0).is_finite()) {
             self.ev.size(self.n, sys.switching_count());
-            return crate::with_native_isa(
+            return crate::with_native_isa_fma(
+                (self, sys, y, &mut observe),
                 #[inline(always)]
-                || self.run_events(sys, t0, h, n_steps, y, &mut observe),
+                |(s, sys, y, o)| s.run_events::<false, _, _>(sys, t0, h, n_steps, y, o),
+                #[inline(always)]
+                |(s, sys, y, o)| s.run_events::<true, _, _>(sys, t0, h, n_steps, y, o),
             );
         }
-        crate::with_native_isa(
+        crate::with_native_isa_fma(
+            (self, sys, y, &mut observe),
             #[inline(always)]
-            || self.run_plain(sys, t0, h, n_steps, y, &mut observe),
+            |(s, sys, y, o)| s.run_plain::<false, _, _>(sys, t0, h, n_steps, y, o),
+            #[inline(always)]
+            |(s, sys, y, o)| s.run_plain::<true, _, _>(sys, t0, h, n_steps, y, o),
         )?;
         Ok(Rk4Stats {
             steps: n_steps,
@@ -288,7 +312,7 @@ impl Rk4 {
 impl Rk4 {
     /// The fixed-step loop (inlined into both instruction-set variants).
     #[inline(always)]
-    fn run_plain<S, F>(
+    fn run_plain<const FMA: bool, S, F>(
         &mut self,
         sys: &mut S,
         t0: f64,
@@ -301,12 +325,12 @@ impl Rk4 {
         S: OdeSystem + ?Sized,
         F: FnMut(&mut S, u64, f64, &[f64], &[f64]),
     {
-        let n = self.n;
+        let (n, fma) = (self.n, FMA);
         for k in 0..n_steps {
             let t = t0 + k as f64 * h;
-            sys.rhs(t, y, &mut self.k1[..n]);
+            eval(sys, fma, t, y, &mut self.k1[..n]);
             observe(sys, k, t, y, &self.k1[..n]);
-            self.finish_step(sys, t, h, y);
+            self.finish_step(sys, fma, t, h, y);
             // A finiteness check every 64 steps: a state cannot recover from NaN,
             // so catching it a few steps late only shifts the reported time.
             if k & 63 == 63 && !all_finite(y) {
@@ -333,21 +357,22 @@ impl Rk4 {
 /// compiler could otherwise no longer prove the buffers disjoint and would not
 /// vectorise.
 #[inline(always)]
-fn axpy_into(out: &mut [f64], y: &[f64], a: f64, x: &[f64]) {
+fn axpy_into(fma: bool, out: &mut [f64], y: &[f64], a: f64, x: &[f64]) {
     let n = out.len();
     let (y, x) = (&y[..n], &x[..n]);
     for i in 0..n {
-        out[i] = y[i] + a * x[i];
+        out[i] = mul_add_if(fma, a, x[i], y[i]);
     }
 }
 
 /// `y += h6 (k1 + 2 (k2 + k3) + k4)`, the RK4 update.
 #[inline(always)]
-fn rk4_combine(y: &mut [f64], h6: f64, k1: &[f64], k2: &[f64], k3: &[f64], k4: &[f64]) {
+fn rk4_combine(fma: bool, y: &mut [f64], h6: f64, k1: &[f64], k2: &[f64], k3: &[f64], k4: &[f64]) {
     let n = y.len();
     let (k1, k2, k3, k4) = (&k1[..n], &k2[..n], &k3[..n], &k4[..n]);
     for i in 0..n {
-        y[i] += h6 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+        let s = mul_add_if(fma, 2.0, k2[i] + k3[i], k1[i]) + k4[i];
+        y[i] = mul_add_if(fma, h6, s, y[i]);
     }
 }
 
@@ -355,16 +380,23 @@ fn rk4_combine(y: &mut [f64], h6: f64, k1: &[f64], k2: &[f64], k3: &[f64], k4: &
 /// same rounding as the written-out formula). `out` is a noalias argument, so
 /// the loop vectorises wherever this is inlined.
 #[inline(always)]
-fn lincomb<const M: usize>(out: &mut [f64], y: &[f64], h: f64, a: &[f64; M], k: [&[f64]; M]) {
+fn lincomb<const M: usize>(
+    fma: bool,
+    out: &mut [f64],
+    y: &[f64],
+    h: f64,
+    a: &[f64; M],
+    k: [&[f64]; M],
+) {
     let n = out.len();
     let y = &y[..n];
     let k = k.map(|s| &s[..n]);
     for i in 0..n {
         let mut s = a[0] * k[0][i];
         for m in 1..M {
-            s += a[m] * k[m][i];
+            s = mul_add_if(fma, a[m], k[m][i], s);
         }
-        out[i] = y[i] + h * s;
+        out[i] = mul_add_if(fma, h, s, y[i]);
     }
 }
 
@@ -375,7 +407,7 @@ impl Rk4 {
     /// interpolant of the crossing step, which is then redone up to the
     /// instant), so that no RK4 step straddles a kink of the right-hand side.
     #[inline(always)]
-    fn run_events<S, F>(
+    fn run_events<const FMA: bool, S, F>(
         &mut self,
         sys: &mut S,
         t0: f64,
@@ -388,7 +420,7 @@ impl Rk4 {
         S: OdeSystem + ?Sized,
         F: FnMut(&mut S, u64, f64, &[f64], &[f64]),
     {
-        let n = self.n;
+        let (n, fma) = (self.n, FMA);
         let ng = sys.switching_count();
         let mut stats = Rk4Stats {
             steps: n_steps,
@@ -402,7 +434,7 @@ impl Rk4 {
         for k in 0..n_steps {
             let t = t0 + k as f64 * h;
             let t_next = t0 + (k + 1) as f64 * h;
-            sys.rhs(t, y, &mut self.k1[..n]);
+            eval(sys, fma, t, y, &mut self.k1[..n]);
             stats.rhs_evaluations += 1;
             observe(sys, k, t, y, &self.k1[..n]);
             let mut a = t;
@@ -423,13 +455,13 @@ impl Rk4 {
                 if ng > 0 {
                     self.ev.y_a.copy_from_slice(&y[..n]);
                 }
-                self.finish_step(sys, a, b - a, y);
+                self.finish_step(sys, fma, a, b - a, y);
                 stats.rhs_evaluations += 3;
                 if ng > 0 {
                     let ev = &mut self.ev;
                     sys.switching(b, y, &mut ev.g_b);
                     if (0..ng).any(|j| side(ev.g_a[j]) != side(ev.g_b[j])) && splits < MAX_SPLITS {
-                        sys.rhs(b, y, &mut ev.f_b);
+                        eval(sys, fma, b, y, &mut ev.f_b);
                         stats.rhs_evaluations += 1;
                         let (y_a, f_a, y_b, f_b) = (&ev.y_a, &self.k1[..n], &y[..n], &ev.f_b);
                         let root = locate_first(
@@ -451,13 +483,13 @@ impl Rk4 {
                         if let Some(r) = root.filter(|&r| r - a > min_step && b - r > tol) {
                             // Redo the step up to the instant, then go on from there.
                             y[..n].copy_from_slice(&self.ev.y_a);
-                            self.finish_step(sys, a, r - a, y);
+                            self.finish_step(sys, fma, a, r - a, y);
                             stats.rhs_evaluations += 3;
                             stats.events += 1;
                             splits += 1;
                             a = r;
                             sys.switching(a, y, &mut self.ev.g_a);
-                            sys.rhs(a, y, &mut self.k1[..n]);
+                            eval(sys, fma, a, y, &mut self.k1[..n]);
                             stats.rhs_evaluations += 1;
                             continue;
                         }
@@ -470,7 +502,7 @@ impl Rk4 {
                 // Landed on a time event inside the grid step.
                 stats.events += 1;
                 a = b;
-                sys.rhs(a, y, &mut self.k1[..n]);
+                eval(sys, fma, a, y, &mut self.k1[..n]);
                 stats.rhs_evaluations += 1;
             }
             if k & 63 == 63 && !all_finite(y) {
@@ -869,12 +901,12 @@ impl Dp54 {
     /// Take one accepted step (retrying with smaller steps as needed). Fails if the
     /// step size underflows (SciPy's limit: 10 ulp of t) or `max_steps` is reached.
     pub fn step<S: OdeSystem + ?Sized>(&mut self, sys: &mut S) -> Result<()> {
-        self.step_impl(sys)
+        self.step_impl::<false, S>(sys)
     }
 
     #[inline(always)]
-    fn step_impl<S: OdeSystem + ?Sized>(&mut self, sys: &mut S) -> Result<()> {
-        let n = self.n;
+    fn step_impl<const FMA: bool, S: OdeSystem + ?Sized>(&mut self, sys: &mut S) -> Result<()> {
+        let (n, fma) = (self.n, FMA);
         let t = self.t;
         if t >= self.t_end {
             return Err(Error::solver(t, &self.y, "DP54: already at the end time"));
@@ -927,7 +959,7 @@ impl Dp54 {
             }
             let h = t_new - t;
             h_abs = h;
-            let err = self.attempt(sys, t, h, rtol);
+            let err = self.attempt(sys, fma, t, h, rtol);
             self.stats.rhs_evaluations += 6;
             if err < 1.0 {
                 let mut factor = if err == 0.0 {
@@ -951,7 +983,7 @@ impl Dp54 {
                             &ev.g_b,
                             &mut ev.g_t,
                             &mut ev.y_t,
-                            |tt, out| dense_raw(n, y0, k, t, h, tt, out),
+                            |tt, out| dense_raw(fma, n, y0, k, t, h, tt, out),
                         );
                         let tol = event_tolerance(t, h);
                         // A root at the very start is landed on too (see RK4).
@@ -999,7 +1031,14 @@ impl Dp54 {
     /// One trial step of size h from (t, y): fills K[1..7] and y_new, returns the
     /// scaled RMS error norm.
     #[inline(always)]
-    fn attempt<S: OdeSystem + ?Sized>(&mut self, sys: &mut S, t: f64, h: f64, rtol: f64) -> f64 {
+    fn attempt<S: OdeSystem + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        fma: bool,
+        t: f64,
+        h: f64,
+        rtol: f64,
+    ) -> f64 {
         let n = self.n;
         let y = &self.y[..n];
         let yt = &mut self.yt[..n];
@@ -1018,18 +1057,19 @@ impl Dp54 {
             &mut k4[..n],
             &mut k5[..n],
         );
-        lincomb(yt, y, h, &A1, [k0]);
-        sys.rhs(t + C[1] * h, yt, k1);
-        lincomb(yt, y, h, &A2, [k0, k1]);
-        sys.rhs(t + C[2] * h, yt, k2);
-        lincomb(yt, y, h, &A3, [k0, k1, k2]);
-        sys.rhs(t + C[3] * h, yt, k3);
-        lincomb(yt, y, h, &A4, [k0, k1, k2, k3]);
-        sys.rhs(t + C[4] * h, yt, k4);
-        lincomb(yt, y, h, &A5, [k0, k1, k2, k3, k4]);
-        sys.rhs(t + C[5] * h, yt, k5);
+        lincomb(fma, yt, y, h, &A1, [k0]);
+        eval(sys, fma, t + C[1] * h, yt, k1);
+        lincomb(fma, yt, y, h, &A2, [k0, k1]);
+        eval(sys, fma, t + C[2] * h, yt, k2);
+        lincomb(fma, yt, y, h, &A3, [k0, k1, k2]);
+        eval(sys, fma, t + C[3] * h, yt, k3);
+        lincomb(fma, yt, y, h, &A4, [k0, k1, k2, k3]);
+        eval(sys, fma, t + C[4] * h, yt, k4);
+        lincomb(fma, yt, y, h, &A5, [k0, k1, k2, k3, k4]);
+        eval(sys, fma, t + C[5] * h, yt, k5);
         // B[1] = 0: the sum skips K[1], in the same order as the tableau.
         lincomb(
+            fma,
             y_new,
             y,
             h,
@@ -1037,7 +1077,7 @@ impl Dp54 {
             [k0, k2, k3, k4, k5],
         );
         let k6 = &mut k6[..n];
-        sys.rhs(t + h, y_new, k6);
+        eval(sys, fma, t + h, y_new, k6);
         let atol = &self.atol[..n];
         let mut err = 0.0;
         for i in 0..n {
@@ -1046,14 +1086,13 @@ impl Dp54 {
             // either way.
             let (ya, yb) = (y[i].abs(), y_new[i].abs());
             let sc = atol[i] + (if ya > yb { ya } else { yb }) * rtol;
-            let e = h
-                * (E[0] * k0[i]
-                    + E[2] * k2[i]
-                    + E[3] * k3[i]
-                    + E[4] * k4[i]
-                    + E[5] * k5[i]
-                    + E[6] * k6[i])
-                / sc;
+            let mut s = E[0] * k0[i];
+            s = mul_add_if(fma, E[2], k2[i], s);
+            s = mul_add_if(fma, E[3], k3[i], s);
+            s = mul_add_if(fma, E[4], k4[i], s);
+            s = mul_add_if(fma, E[5], k5[i], s);
+            s = mul_add_if(fma, E[6], k6[i], s);
+            let e = h * s / sc;
             err += e * e;
         }
         (err / n as f64).sqrt()
@@ -1064,14 +1103,29 @@ impl Dp54 {
     /// next [`Dp54::step`].
     #[inline(always)]
     pub fn dense(&self, t: f64, out: &mut [f64]) {
-        dense_raw(self.n, &self.y_old, &self.k, self.t_old, self.h, t, out);
+        self.dense_impl(false, t, out);
+    }
+
+    #[inline(always)]
+    fn dense_impl(&self, fma: bool, t: f64, out: &mut [f64]) {
+        dense_raw(
+            fma,
+            self.n,
+            &self.y_old,
+            &self.k,
+            self.t_old,
+            self.h,
+            t,
+            out,
+        );
     }
 }
 
 /// SciPy's quartic interpolant of the step of size `h` from (t0, y0) with the
 /// stages `k` (row-major 7 × n), at `t`.
 #[inline(always)]
-fn dense_raw(n: usize, y0: &[f64], k: &[f64], t0: f64, h: f64, t: f64, out: &mut [f64]) {
+#[allow(clippy::too_many_arguments)]
+fn dense_raw(fma: bool, n: usize, y0: &[f64], k: &[f64], t0: f64, h: f64, t: f64, out: &mut [f64]) {
     let x = (t - t0) / h;
     let mut w = [0.0; 7];
     for (l, wl) in w.iter_mut().enumerate() {
@@ -1083,6 +1137,7 @@ fn dense_raw(n: usize, y0: &[f64], k: &[f64], t0: f64, h: f64, t: f64, out: &mut
     // w[1] multiplies K[1], whose row of P is zero: skipped, as SciPy's
     // product with a zero row adds nothing.
     lincomb(
+        fma,
         &mut out[..n],
         &y0[..n],
         h,
@@ -1135,27 +1190,46 @@ where
         }
         samples.next();
     }
-    let r = crate::with_native_isa(
+    let r = crate::with_native_isa_fma(
+        (&mut *solver, sys, &mut samples, &mut ys, &mut observe),
         #[inline(always)]
-        || -> Result<()> {
-            while solver.t() < t_end {
-                solver.step_impl(sys)?;
-                let t_new = solver.t();
-                while let Some(&ts) = samples.peek() {
-                    if ts > t_new {
-                        break;
-                    }
-                    solver.dense(ts, &mut ys);
-                    observe(sys, ts, &ys);
-                    samples.next();
-                }
-            }
-            Ok(())
-        },
+        |(so, sys, sa, ys, ob)| sampled_loop::<false, _, _, _>(so, sys, t_end, sa, ys, ob),
+        #[inline(always)]
+        |(so, sys, sa, ys, ob)| sampled_loop::<true, _, _, _>(so, sys, t_end, sa, ys, ob),
     );
     solver.return_scratch(ys);
     r?;
     Ok(solver.stats())
+}
+
+/// The step-and-sample loop of [`dp54_sampled`], with FMA contraction or not.
+#[inline(always)]
+fn sampled_loop<const FMA: bool, S, I, F>(
+    solver: &mut Dp54,
+    sys: &mut S,
+    t_end: f64,
+    samples: &mut std::iter::Peekable<I>,
+    ys: &mut [f64],
+    observe: &mut F,
+) -> Result<()>
+where
+    S: OdeSystem + ?Sized,
+    I: Iterator<Item = f64>,
+    F: FnMut(&mut S, f64, &[f64]),
+{
+    while solver.t() < t_end {
+        solver.step_impl::<FMA, S>(sys)?;
+        let t_new = solver.t();
+        while let Some(&ts) = samples.peek() {
+            if ts > t_new {
+                break;
+            }
+            solver.dense_impl(FMA, ts, ys);
+            observe(sys, ts, ys);
+            samples.next();
+        }
+    }
+    Ok(())
 }
 
 impl Dp54 {
