@@ -46,7 +46,9 @@
 //! Poincaré states. The absolute tolerances scale with the states: a tolerance a on
 //! y becomes a / D on ȳ, so DP54 takes the same steps as in the dimensional form up
 //! to rounding, and RK4 with the same steps per mesh period is the same method
-//! (Runge–Kutta methods commute with linear changes of variables).
+//! (Runge–Kutta methods commute with linear changes of variables). The switching
+//! functions and time events of the inner model are forwarded (τ = ω_n t), so
+//! `run.locate_switching` works in either form.
 
 use crate::sim::{GearModel, MeshState};
 use crate::twelve::Params12;
@@ -187,6 +189,38 @@ impl<M: GearModel> OdeSystem for Nondim<M> {
         }
         self.y = y;
         self.dy = dy;
+    }
+
+    fn switching_count(&self) -> usize {
+        self.inner.switching_count()
+    }
+
+    /// The inner model's switching functions at t = τ/ω_n, y = D ȳ (only their
+    /// signs matter, so they stay in SI).
+    fn switching(&self, tau: f64, ybar: &[f64], g: &mut [f64]) -> usize {
+        let n = ybar.len();
+        let mut buf = [0.0f64; 64];
+        if n <= 64 {
+            self.si(ybar, &mut buf[..n]);
+            self.inner.switching(tau / self.omega, &buf[..n], g)
+        } else {
+            let mut v = vec![0.0; n];
+            self.si(ybar, &mut v);
+            self.inner.switching(tau / self.omega, &v, g)
+        }
+    }
+
+    /// The inner model's next time event, in τ. Strictly after `tau`: the round
+    /// trip τ → t → τ can land an event on or before `tau` by rounding, which would
+    /// clamp the integrator to an empty step; then the following event is taken.
+    fn next_time_event(&self, tau: f64) -> f64 {
+        let te = self.inner.next_time_event(tau / self.omega);
+        let r = te * self.omega;
+        if r > tau {
+            r
+        } else {
+            self.inner.next_time_event(te) * self.omega
+        }
     }
 }
 

@@ -144,3 +144,34 @@ fn bad_scales_are_input_errors() {
     let e = scales(&q).unwrap_err().to_string();
     assert!(e.contains("model.nondimensional"), "{e}");
 }
+
+#[test]
+fn switching_location_is_forwarded() {
+    // With run.locate_switching the wrapper must land on the same backlash and
+    // impact-pulse instants (forwarded in τ): RK4 then gives the dimensional
+    // answer to rounding (1e-8: the located roots differ by rounding only).
+    let p = bench_params();
+    let (w, l) = scales(&p).unwrap();
+    let m = Model12::new(p).unwrap();
+    let nd = Nondim::new(m.clone(), w, l).unwrap();
+    let y = [1e-6; 24];
+    let mut g = [0.0; 4];
+    let mut h = [0.0; 4];
+    let ybar: Vec<f64> = y.iter().zip(nd.state_scale()).map(|(v, d)| v / d).collect();
+    use herringbone_ode::OdeSystem;
+    assert_eq!(nd.switching_count(), m.switching_count());
+    m.switching(1e-3, &y, &mut g);
+    nd.switching(1e-3 * w, &ybar, &mut h);
+    for (a, b) in g.iter().zip(&h) {
+        assert!((a - b).abs() < 1e-15, "{a} {b}");
+    }
+    assert!((nd.next_time_event(1e-3 * w) / w - m.next_time_event(1e-3)).abs() < 1e-15);
+    let mut s = settings(rk4());
+    s.locate_switching = true;
+    let a = run_rms(&mut m.clone(), &s).unwrap();
+    let b = run_rms(&mut Nondim::new(m, w, l).unwrap(), &s).unwrap();
+    assert!(
+        rel(a.rms_mesh_acceleration, b.rms_mesh_acceleration) < 1e-8,
+        "{a:?} {b:?}"
+    );
+}
