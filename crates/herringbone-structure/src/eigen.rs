@@ -25,6 +25,9 @@ pub struct EigenOptions {
     pub shift: Option<f64>,
     /// Lanczos block size (vectors per step); 1 is the classical Lanczos.
     pub block_size: usize,
+    /// Models with at most this many DOFs are solved densely (every mode
+    /// available, no Krylov space to exhaust); 0 forces Lanczos.
+    pub dense_max: usize,
 }
 
 impl Default for EigenOptions {
@@ -34,6 +37,7 @@ impl Default for EigenOptions {
             tol: 1e-10,
             shift: None,
             block_size: 4,
+            dense_max: DENSE_MAX,
         }
     }
 }
@@ -103,7 +107,7 @@ pub fn lowest_modes(k: &SymCsc, m: &SymCsc, opts: &EigenOptions) -> Result<Modes
     let nev = opts.modes.min(n);
     let sigma = opts.shift.unwrap_or_else(|| default_shift(k, m));
     let t0 = std::time::Instant::now();
-    if n <= DENSE_MAX {
+    if n <= opts.dense_max {
         let mut modes = dense_modes(k, m, nev, sigma)?;
         modes.factor_seconds = t0.elapsed().as_secs_f64();
         return Ok(modes);
@@ -120,9 +124,9 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
-/// Models up to this many DOFs (shafts) are solved densely: every mode is
-/// available and a block Krylov space cannot run out of dimensions.
-const DENSE_MAX: usize = 600;
+/// Default of [`EigenOptions::dense_max`]: shafts (6 DOFs per node, tens of
+/// nodes) are solved densely; a 600² dense problem costs milliseconds.
+pub const DENSE_MAX: usize = 600;
 
 /// Dense shift-invert: A = K − σM = L Lᵀ, C = L⁻¹ M L⁻ᵀ, C y = θ y with
 /// θ = 1/(λ − σ) and φ = L⁻ᵀ y (massless DOFs give θ = 0, λ = ∞: never wanted).

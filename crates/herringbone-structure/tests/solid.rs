@@ -182,29 +182,39 @@ fn assembled_free_free_box_matches_dense() {
     let dense = dense_generalized_eigenvalues(&kd, &md).unwrap();
     let lmax = dense[dense.len() - 1];
     assert_eq!(dense.iter().filter(|&&l| l.abs() < 1e-9 * lmax).count(), 6);
-    let modes = lowest_modes(
-        &k,
-        &m,
-        &EigenOptions {
-            modes: 12,
-            ..Default::default()
-        },
-    )
-    .unwrap();
-    for i in 0..12 {
-        let (a, b) = (modes.eigenvalues[i], dense[i]);
-        if i < 6 {
-            // rigid-body modes: zero to round-off relative to the elastic ones
-            assert!(a.abs() < 1e-6 * dense[6], "mode {i}: {a}");
-        } else {
-            assert!((a - b).abs() < 1e-9 * b, "mode {i}: lanczos {a} dense {b}");
+    // Classical (block 1) and block Lanczos, forced past the dense path
+    // (243 DOFs); and the dense path itself. The six-fold zero eigenvalue is a
+    // multiplicity a block of 4 must still resolve.
+    for (block, dense_max) in [(1, 0), (4, 0), (3, 0), (4, 1000)] {
+        let modes = lowest_modes(
+            &k,
+            &m,
+            &EigenOptions {
+                modes: 12,
+                block_size: block,
+                dense_max,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        for i in 0..12 {
+            let (a, b) = (modes.eigenvalues[i], dense[i]);
+            if i < 6 {
+                // rigid-body modes: zero to round-off relative to the elastic ones
+                assert!(a.abs() < 1e-6 * dense[6], "block {block}, mode {i}: {a}");
+            } else {
+                assert!(
+                    (a - b).abs() < 1e-9 * b,
+                    "block {block}, dense_max {dense_max}, mode {i}: lanczos {a} dense {b}"
+                );
+            }
         }
+        assert!(
+            modes.orthogonality_error < 1e-9,
+            "block {block}: {}",
+            modes.orthogonality_error
+        );
     }
-    assert!(
-        modes.orthogonality_error < 1e-9,
-        "{}",
-        modes.orthogonality_error
-    );
 }
 
 /// Timoshenko cantilever: the frequency equation of a clamped–free Timoshenko
