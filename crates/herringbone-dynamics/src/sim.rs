@@ -12,7 +12,7 @@
 //! recording path share one monomorphised loop.
 
 use herringbone_core::{check, Error, Result};
-use herringbone_ode::rk::{dp54_sampled, Dp54, Dp54Options, Rk4};
+use herringbone_ode::rk::{dp54_sampled_with_derivative, Dp54, Dp54Options, Rk4};
 use herringbone_ode::OdeSystem;
 
 /// Deflections, velocities, forces and stiffness of both meshes (index 0: left
@@ -322,20 +322,18 @@ pub fn run_with<M: GearModel, K: Sink<M>>(
             let j1 = (nd + nk) * spp;
             let dts = tm / spp as f64;
             let t_end = (nd + nk) as f64 * tm;
-            let mut dydt = vec![0.0; n];
             let mut j = 0usize;
             let y0 = y.clone();
-            let st = dp54_sampled(
+            let st = dp54_sampled_with_derivative(
                 &mut s,
                 model,
                 0.0,
                 &y0,
                 t_end,
                 (j0..j1).map(|j| j as f64 * dts),
-                |m, ts, ys| {
+                |m, ts, ys, dydt| {
                     // The samples arrive in order, once each.
-                    m.rhs(ts, ys, &mut dydt);
-                    sink.push(m, j, ts, ys, &dydt);
+                    sink.push(m, j, ts, ys, dydt);
                     j += 1;
                 },
             )?;

@@ -390,7 +390,13 @@ fn lincomb<const M: usize>(
 ) {
     let n = out.len();
     let y = &y[..n];
-    let k = k.map(|s| &s[..n]);
+    // Re-sliced to n (so the loop has no bounds checks) by hand: `array::map`
+    // is only an inline hint, and in a large enough loop LLVM leaves it a call.
+    let mut kn: [&[f64]; M] = [&[]; M];
+    for m in 0..M {
+        kn[m] = &k[m][..n];
+    }
+    let k = kn;
     for i in 0..n {
         let mut s = a[0] * k[0][i];
         for m in 1..M {
@@ -753,7 +759,7 @@ impl Dp54 {
             y_old: vec![0.0; dim],
             yt: vec![0.0; dim],
             fsal_pending: false,
-            sample_buf: vec![0.0; dim],
+            sample_buf: vec![0.0; 2 * dim],
             t: 0.0,
             t_old: 0.0,
             h: 0.0,
@@ -1177,45 +1183,108 @@ where
     I: IntoIterator<Item = f64>,
     F: FnMut(&mut S, f64, &[f64]),
 {
+    sampled::<false, _, _, _>(
+        solver,
+        sys,
+        t0,
+        y0,
+        t_end,
+        samples,
+        #[inline(always)]
+        |s, t, y, _| observe(s, t, y),
+    )
+}
+
+/// As [`dp54_sampled`], handing the observer f(t_s, y(t_s)) as well:
+/// `observe(sys, t_s, y(t_s), f(t_s, y(t_s)))`. The derivative is evaluated in
+/// the integrator's loop (in its FMA copy through [`OdeSystem::rhs_fma`]), one
+/// evaluation per sample, not counted in [`Dp54Stats::rhs_evaluations`] (as
+/// the bench's `nfev`).
+pub fn dp54_sampled_with_derivative<S, I, F>(
+    solver: &mut Dp54,
+    sys: &mut S,
+    t0: f64,
+    y0: &[f64],
+    t_end: f64,
+    samples: I,
+    observe: F,
+) -> Result<Dp54Stats>
+where
+    S: OdeSystem + ?Sized,
+    I: IntoIterator<Item = f64>,
+    F: FnMut(&mut S, f64, &[f64], &[f64]),
+{
+    sampled::<true, _, _, _>(solver, sys, t0, y0, t_end, samples, observe)
+}
+
+/// [`dp54_sampled`] (`DERIV` false: the observer's derivative is an empty
+/// slice) and [`dp54_sampled_with_derivative`].
+#[inline(always)]
+fn sampled<const DERIV: bool, S, I, F>(
+    solver: &mut Dp54,
+    sys: &mut S,
+    t0: f64,
+    y0: &[f64],
+    t_end: f64,
+    samples: I,
+    mut observe: F,
+) -> Result<Dp54Stats>
+where
+    S: OdeSystem + ?Sized,
+    I: IntoIterator<Item = f64>,
+    F: FnMut(&mut S, f64, &[f64], &[f64]),
+{
     solver.init(sys, t0, y0, t_end)?;
+    let n = solver.n;
     let mut samples = samples.into_iter().peekable();
-    let mut ys = solver.yt_scratch_for_samples();
+    let mut buf = solver.yt_scratch_for_samples();
+    let (ys, dys) = buf.split_at_mut(n);
     // Samples at t0 itself come from the initial state.
     while let Some(&ts) = samples.peek() {
         if ts > t0 {
             break;
         }
         if ts == t0 {
-            observe(sys, ts, y0);
+            if DERIV {
+                sys.rhs(ts, y0, dys);
+                observe(sys, ts, y0, dys);
+            } else {
+                observe(sys, ts, y0, &[]);
+            }
         }
         samples.next();
     }
     let r = crate::with_native_isa_fma(
-        (&mut *solver, sys, &mut samples, &mut ys, &mut observe),
+        (&mut *solver, sys, &mut samples, ys, dys, &mut observe),
         #[inline(always)]
-        |(so, sys, sa, ys, ob)| sampled_loop::<false, _, _, _>(so, sys, t_end, sa, ys, ob),
+        |(so, sys, sa, ys, dys, ob)| {
+            sampled_loop::<false, DERIV, _, _, _>(so, sys, t_end, sa, ys, dys, ob)
+        },
         #[inline(always)]
-        |(so, sys, sa, ys, ob)| sampled_loop::<true, _, _, _>(so, sys, t_end, sa, ys, ob),
+        |(so, sys, sa, ys, dys, ob)| {
+            sampled_loop::<true, DERIV, _, _, _>(so, sys, t_end, sa, ys, dys, ob)
+        },
     );
-    solver.return_scratch(ys);
+    solver.return_scratch(buf);
     r?;
     Ok(solver.stats())
 }
 
-/// The step-and-sample loop of [`dp54_sampled`], with FMA contraction or not.
+/// The step-and-sample loop of [`sampled`], with FMA contraction or not.
 #[inline(always)]
-fn sampled_loop<const FMA: bool, S, I, F>(
+fn sampled_loop<const FMA: bool, const DERIV: bool, S, I, F>(
     solver: &mut Dp54,
     sys: &mut S,
     t_end: f64,
     samples: &mut std::iter::Peekable<I>,
     ys: &mut [f64],
+    dys: &mut [f64],
     observe: &mut F,
 ) -> Result<()>
 where
     S: OdeSystem + ?Sized,
     I: Iterator<Item = f64>,
-    F: FnMut(&mut S, f64, &[f64]),
+    F: FnMut(&mut S, f64, &[f64], &[f64]),
 {
     while solver.t() < t_end {
         solver.step_impl::<FMA, S>(sys)?;
@@ -1225,7 +1294,12 @@ where
                 break;
             }
             solver.dense_impl(FMA, ts, ys);
-            observe(sys, ts, ys);
+            if DERIV {
+                eval(sys, FMA, ts, ys, dys);
+                observe(sys, ts, ys, dys);
+            } else {
+                observe(sys, ts, ys, &[]);
+            }
             samples.next();
         }
     }
@@ -1235,7 +1309,7 @@ where
 impl Dp54 {
     fn yt_scratch_for_samples(&mut self) -> Vec<f64> {
         let mut v = std::mem::take(&mut self.sample_buf);
-        v.resize(self.n, 0.0);
+        v.resize(2 * self.n, 0.0);
         v
     }
     fn return_scratch(&mut self, v: Vec<f64>) {
