@@ -989,7 +989,10 @@ impl Dp54 {
                             &ev.g_b,
                             &mut ev.g_t,
                             &mut ev.y_t,
-                            |tt, out| dense_raw(fma, n, y0, k, t, h, tt, out),
+                            // Unfused: `locate_first` is not inlined, so it is
+                            // compiled without FMA, where `mul_add` would be a
+                            // library call (DP54 located: 134 M, unfused 97 M).
+                            |tt, out| dense_raw(false, n, y0, k, t, h, tt, out),
                         );
                         let tol = event_tolerance(t, h);
                         // A root at the very start is landed on too (see RK4).
