@@ -27,6 +27,20 @@ fn modal_json_has_interface_keys_and_bench_frequencies() {
     let m = &v["modes"][0];
     assert!(m.get("frequency_hz").is_some() && m.get("kind").is_some() && m.get("shape").is_some());
     assert_eq!(m["kind"], "torsional");
+    // The damped state-matrix modes: the bench README lists these (|λ|/2π); its
+    // two close axial modes are 1084.29 and 1254.01 Hz (README, to the Hz).
+    let d = v["damped_modes"].as_array().unwrap();
+    assert_eq!(d.len(), 12);
+    let fd: Vec<f64> = d
+        .iter()
+        .map(|m| m["frequency_hz"].as_f64().unwrap())
+        .collect();
+    assert!(fd.iter().any(|f| (f - 1084.29).abs() < 1.0), "{fd:?}");
+    assert!(fd.iter().any(|f| (f - 1254.01).abs() < 1.0), "{fd:?}");
+    assert!(d.iter().all(|m| {
+        let z = m["damping_ratio"].as_f64().unwrap();
+        z > 0.0 && z < 1.0
+    }));
     assert!(dir.path().join("o/campbell.svg").exists());
 }
 

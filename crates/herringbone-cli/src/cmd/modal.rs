@@ -45,6 +45,12 @@ pub fn run(case: &Case, args: &Args) -> Result<Output, Error> {
         Kind::Torsional => modal::linearize_torsional(&p),
     };
     let modes = modal::modes(&lin)?;
+    // The damped state matrix's roots (12-DOF: the bench README lists |λ|/2π of
+    // these; the damping couples close modes and moves them apart).
+    let damped = match dc.kind {
+        Kind::TwelveDof => Some(modal::damped_modes(&lin, &modal::damping12(&p))?),
+        _ => None,
+    };
     let f_m = 1.0 / p.mesh_period_s;
     let rpm = pair
         .as_ref()
@@ -82,13 +88,26 @@ pub fn run(case: &Case, args: &Args) -> Result<Output, Error> {
         .iter()
         .map(|m| num("natural_frequencies_hz", m.frequency_hz))
         .collect::<Result<_, _>>()?;
-    let json = json!({
+    let mut json = json!({
         "model": dc.kind.name(),
         "natural_frequencies_hz": freqs,
         "modes": jm,
         "mesh_frequency_hz": num("mesh_frequency_hz", f_m)?,
         "campbell": jc,
     });
+    if let Some(d) = &damped {
+        let jd = d
+            .iter()
+            .map(|m| {
+                Ok(json!({
+                    "frequency_hz": num("damped_modes.frequency_hz", m.frequency_hz)?,
+                    "damped_frequency_hz": num("damped_modes.damped_frequency_hz", m.damped_frequency_hz)?,
+                    "damping_ratio": num("damped_modes.damping_ratio", m.damping_ratio)?,
+                }))
+            })
+            .collect::<Result<Vec<Value>, Error>>()?;
+        json["damped_modes"] = Value::Array(jd);
+    }
     let mut text = format!("herringbone modal: {} ({} model linearised at the mean mesh stiffness {:.4e} N/m per half)\n", case.file, dc.kind.name(), p.k_mean());
     text.push_str(
         "  mode  frequency_hz  kind       mesh-harmonic crossings (× case speed: 1×, 2×, 3× f_m)\n",
@@ -110,6 +129,20 @@ pub fn run(case: &Case, args: &Args) -> Result<Output, Error> {
     text.push_str(&format!(
         "  mesh frequency at the case speed: {f_m:.2} Hz\n"
     ));
+    if let Some(d) = &damped {
+        text.push_str(
+            "  damped modes (state matrix): |λ|/2π Hz, damped Im λ/2π Hz, damping ratio\n",
+        );
+        for (i, m) in d.iter().enumerate() {
+            text.push_str(&format!(
+                "  {:>4}  {:>12.2}  {:>12.2}  {:.4}\n",
+                i + 1,
+                m.frequency_hz,
+                m.damped_frequency_hz,
+                m.damping_ratio
+            ));
+        }
+    }
     if let Some(dir) = &args.common.out {
         report::write_json(&dir.join("summary.json"), &json)?;
         let idx: Vec<f64> = (1..=modes.len()).map(|i| i as f64).collect();
