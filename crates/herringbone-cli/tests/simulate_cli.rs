@@ -113,6 +113,32 @@ fn rk4_method_from_case() {
     assert!((v["rms_mesh_acceleration_m_s2"].as_f64().unwrap() / 100.7865053 - 1.0).abs() < 1e-7);
 }
 
+#[test]
+fn bdf_method_from_case() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = BENCH
+        .replace("method = \"dp54\"", "method = \"bdf\"")
+        .replace("discard_cycles = 100", "discard_cycles = 30")
+        .replace("keep_cycles = 200", "keep_cycles = 10");
+    let case = write_case(dir.path(), "bdf.toml", &text);
+    let out = bin()
+        .args(["simulate", case.to_str().unwrap(), "--json"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["integrator"], "bdf");
+    // Near the bench's value after 30 + 10 cycles (the transient has not fully
+    // settled; 0.5 % is far outside the integrator's tolerance but well inside
+    // what any wrong wiring would give).
+    let rms = v["rms_mesh_acceleration_m_s2"].as_f64().unwrap();
+    assert!((rms / 100.7789 - 1.0).abs() < 5e-3, "{rms}");
+}
+
 fn expect_input_error(text: &str, key: &str) {
     let dir = tempfile::tempdir().unwrap();
     let case = write_case(dir.path(), "bad.toml", text);

@@ -272,7 +272,7 @@ pub fn read(text: &str, file: &str) -> Result<DynamicsCase> {
         100_000,
     )?;
     let method = match r.method.as_deref() {
-        None | Some("dp54") => {
+        None | Some("dp54") | Some("bdf") => {
             let rtol = check("run.rtol", r.rtol.unwrap_or(1e-6)).in_open(0.0, 1.0)?;
             let atol = match (&r.atol, r.atol_m) {
                 (Some(_), Some(_)) => {
@@ -291,7 +291,11 @@ pub fn read(text: &str, file: &str) -> Result<DynamicsCase> {
                 (None, Some(s)) => Atol::Scale(check("run.atol_m", s).positive()?),
                 (None, None) => Atol::Scale(1e-12),
             };
-            Method::Dp54 { rtol, atol }
+            if r.method.as_deref() == Some("bdf") {
+                Method::Bdf { rtol, atol }
+            } else {
+                Method::Dp54 { rtol, atol }
+            }
         }
         Some("rk4") => Method::Rk4 {
             steps_per_period: count(
@@ -306,7 +310,7 @@ pub fn read(text: &str, file: &str) -> Result<DynamicsCase> {
             return Err(Error::input(
                 "run.method",
                 format!("\"{other}\""),
-                "must be \"rk4\" or \"dp54\"",
+                "must be \"rk4\", \"dp54\" or \"bdf\"",
             ))
         }
     };

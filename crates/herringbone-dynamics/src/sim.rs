@@ -12,6 +12,7 @@
 //! recording path share one monomorphised loop.
 
 use herringbone_core::{check, Error, Result};
+use herringbone_ode::bdf::{Bdf, BdfOptions};
 use herringbone_ode::rk::{dp54_sampled_with_derivative, Dp54, Dp54Options, Rk4};
 use herringbone_ode::OdeSystem;
 
@@ -68,6 +69,16 @@ pub enum Method {
         /// Absolute tolerance.
         atol: Atol,
     },
+    /// Variable-order BDF (orders 1–5, SciPy's BDF form, finite-difference or
+    /// analytic Jacobian; herringbone-ode's `Bdf`) for stiff supports: stiff
+    /// bearings or shaft couplings make the explicit methods' step size follow
+    /// the highest natural frequency, the implicit one only the accuracy.
+    Bdf {
+        /// Relative tolerance.
+        rtol: f64,
+        /// Absolute tolerance.
+        atol: Atol,
+    },
 }
 
 /// Absolute tolerance of the adaptive method.
@@ -81,11 +92,12 @@ pub enum Atol {
 }
 
 impl Method {
-    /// `"rk4"` or `"dp54"`.
+    /// `"rk4"`, `"dp54"` or `"bdf"`.
     pub fn name(&self) -> &'static str {
         match self {
             Method::Rk4 { .. } => "rk4",
             Method::Dp54 { .. } => "dp54",
+            Method::Bdf { .. } => "bdf",
         }
     }
 }
@@ -144,7 +156,7 @@ impl RunSettings {
                     ));
                 }
             }
-            Method::Dp54 { rtol, atol } => {
+            Method::Dp54 { rtol, atol } | Method::Bdf { rtol, atol } => {
                 check("run.rtol", *rtol).in_open(0.0, 1.0)?;
                 match atol {
                     Atol::Scale(s) => {
@@ -341,6 +353,46 @@ pub fn run_with<M: GearModel, K: Sink<M>>(
                 steps: st.attempted(),
                 rejected: st.rejected,
                 rhs_evaluations: st.rhs_evaluations,
+            })
+        }
+        Method::Bdf { rtol, atol } => {
+            let atol = match atol {
+                Atol::Scale(s) => model.default_atol(*s),
+                Atol::PerState(v) => v.clone(),
+            };
+            let mut s = Bdf::new(
+                n,
+                BdfOptions {
+                    rtol: *rtol,
+                    atol,
+                    ..Default::default()
+                },
+            )
+            .map_err(|e| e.in_section("run"))?;
+            let j0 = nd * spp;
+            let j1 = (nd + nk) * spp;
+            let dts = tm / spp as f64;
+            let t_out: Vec<f64> = (j0..j1).map(|j| j as f64 * dts).collect();
+            let mut dydt = vec![0.0; n];
+            let mut j = 0usize;
+            let y0 = y.clone();
+            // The sink borrows the model while the integrator holds it mutably:
+            // collect the kept samples' states, then evaluate f and push them.
+            let mut states = Vec::with_capacity(t_out.len() * n);
+            let st = s.integrate(model, 0.0, &y0, &t_out, |_, ys| {
+                states.extend_from_slice(ys);
+                Ok(())
+            })?;
+            for (k, ys) in states.chunks_exact(n).enumerate() {
+                let ts = t_out[k];
+                model.rhs(ts, ys, &mut dydt);
+                sink.push(model, j, ts, ys, &dydt);
+                j += 1;
+            }
+            Ok(Counters {
+                steps: st.steps + st.error_rejections + st.newton_failures,
+                rejected: st.error_rejections + st.newton_failures,
+                rhs_evaluations: st.rhs_evaluations + t_out.len() as u64,
             })
         }
     }

@@ -322,6 +322,10 @@ pub fn run_case_model<M: GearModel>(
     if let Method::Dp54 {
         atol: Atol::PerState(a),
         ..
+    }
+    | Method::Bdf {
+        atol: Atol::PerState(a),
+        ..
     } = &mut settings.method
     {
         *a = nd.scale_atol(a)?;
