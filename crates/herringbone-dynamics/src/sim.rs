@@ -374,7 +374,6 @@ pub fn run_with<M: GearModel, K: Sink<M>>(
             let dts = tm / spp as f64;
             let t_out: Vec<f64> = (j0..j1).map(|j| j as f64 * dts).collect();
             let mut dydt = vec![0.0; n];
-            let mut j = 0usize;
             let y0 = y.clone();
             // The sink borrows the model while the integrator holds it mutably:
             // collect the kept samples' states, then evaluate f and push them.
@@ -386,8 +385,7 @@ pub fn run_with<M: GearModel, K: Sink<M>>(
             for (k, ys) in states.chunks_exact(n).enumerate() {
                 let ts = t_out[k];
                 model.rhs(ts, ys, &mut dydt);
-                sink.push(model, j, ts, ys, &dydt);
-                j += 1;
+                sink.push(model, k, ts, ys, &dydt);
             }
             Ok(Counters {
                 steps: st.steps + st.error_rejections + st.newton_failures,
