@@ -1,11 +1,9 @@
 //! `herringbone simulate` with the contact multibody model (`[model] kind = "multibody"`).
 
 use std::path::PathBuf;
-use std::process::Command;
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_herringbone"))
-}
+mod common;
+use common::{assert_input_error, assert_success, bin, json};
 
 fn example(name: &str) -> String {
     let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -29,20 +27,11 @@ fn short_case(
     p
 }
 
-fn json_of(out: &std::process::Output) -> serde_json::Value {
-    assert!(
-        out.status.success(),
-        "stderr: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("one JSON object on stdout")
-}
-
 #[test]
 fn json_has_the_interface_keys() {
     let dir = tempfile::tempdir().unwrap();
     let case = short_case(dir.path(), 0.1, 1000, &|t| t);
-    let v = json_of(
+    let v = json(
         &bin()
             .args(["simulate", case.to_str().unwrap(), "--json"])
             .output()
@@ -93,11 +82,7 @@ fn out_dir_has_tables_plots_and_bearing_forces_for_the_housing() {
         ])
         .output()
         .unwrap();
-    assert!(
-        st.status.success(),
-        "{}",
-        String::from_utf8_lossy(&st.stderr)
-    );
+    assert_success(&st);
     for f in [
         "time_series.csv",
         "bearing_forces.csv",
@@ -155,7 +140,7 @@ fn bushing_support_runs_and_gives_bearing_forces() {
             + "\n[multibody.bushing]\nradial_stiffness_n_per_m = 5e8\naxial_stiffness_n_per_m = 5e8\n"
     });
     let out = dir.path().join("out");
-    let v = json_of(
+    let v = json(
         &bin()
             .args([
                 "simulate",
@@ -206,7 +191,7 @@ fn paper001_bushing_run_writes_bearing_forces_for_the_housing() {
     let case =
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/paper001_multibody.toml");
     let out = dir.path().join("out");
-    let v = json_of(
+    let v = json(
         &bin()
             .args([
                 "simulate",
@@ -250,7 +235,7 @@ fn backlash_study_full_runs() {
         let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
             .join(format!("../../examples/paper002_startup_backlash_{b}.toml"));
         let _ = &dir;
-        res.push(json_of(
+        res.push(json(
             &bin()
                 .args(["simulate", p.to_str().unwrap(), "--json"])
                 .output()
@@ -292,15 +277,7 @@ fn expect_input_error(edit: &dyn Fn(String) -> String, key: &str) {
         .args(["simulate", case.to_str().unwrap(), "--json"])
         .output()
         .unwrap();
-    assert_eq!(
-        out.status.code(),
-        Some(2),
-        "stderr: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains(key), "expected `{key}` in: {err}");
-    assert!(out.stdout.is_empty());
+    assert_input_error(&out, key, "");
 }
 
 #[test]

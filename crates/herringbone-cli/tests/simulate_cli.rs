@@ -1,28 +1,13 @@
 //! `herringbone simulate` from the command line.
 
-use std::process::Command;
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_herringbone"))
-}
+mod common;
+use common::{assert_input_error, assert_success, bin, json_of, write_case};
 
 const BENCH: &str = include_str!("../../../examples/bench_12dof_lumped.toml");
 
-fn write_case(dir: &std::path::Path, name: &str, text: &str) -> std::path::PathBuf {
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p
-}
-
 #[test]
 fn builtin_example_runs_and_prints_interface_keys() {
-    let out = bin().args(["simulate", "--json"]).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = json_of(["simulate", "--json"]);
     for k in [
         "model",
         "integrator",
@@ -50,22 +35,13 @@ fn bench_case_via_lumped_reproduces_reference_and_writes_outputs() {
     let dir = tempfile::tempdir().unwrap();
     let case = write_case(dir.path(), "bench.toml", BENCH);
     let out_dir = dir.path().join("out");
-    let out = bin()
-        .args([
-            "simulate",
-            case.to_str().unwrap(),
-            "--json",
-            "--out",
-            out_dir.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = json_of([
+        "simulate",
+        case.to_str().unwrap(),
+        "--json",
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
     // 0.05 % of the reference 100.7789 / 44.0555 (the acceptance limit).
     let m = v["rms_mesh_acceleration_m_s2"].as_f64().unwrap();
     let a = v["rms_axial_acceleration_m_s2"].as_f64().unwrap();
@@ -98,16 +74,7 @@ fn rk4_method_from_case() {
         "rk4.toml",
         &BENCH.replace("method = \"dp54\"", "method = \"rk4\""),
     );
-    let out = bin()
-        .args(["simulate", case.to_str().unwrap(), "--json"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = json_of(["simulate", case.to_str().unwrap(), "--json"]);
     assert_eq!(v["integrator"], "rk4");
     assert_eq!(v["steps"], 60000);
     assert!((v["rms_mesh_acceleration_m_s2"].as_f64().unwrap() / 100.7865053 - 1.0).abs() < 1e-7);
@@ -121,16 +88,7 @@ fn bdf_method_from_case() {
         .replace("discard_cycles = 100", "discard_cycles = 30")
         .replace("keep_cycles = 200", "keep_cycles = 10");
     let case = write_case(dir.path(), "bdf.toml", &text);
-    let out = bin()
-        .args(["simulate", case.to_str().unwrap(), "--json"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = json_of(["simulate", case.to_str().unwrap(), "--json"]);
     assert_eq!(v["integrator"], "bdf");
     // Near the bench's value after 30 + 10 cycles (the transient has not fully
     // settled; 0.5 % is far outside the integrator's tolerance but well inside
@@ -146,15 +104,7 @@ fn expect_input_error(text: &str, key: &str) {
         .args(["simulate", case.to_str().unwrap(), "--json"])
         .output()
         .unwrap();
-    assert_eq!(
-        out.status.code(),
-        Some(2),
-        "stderr: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains(key), "expected {key} in: {err}");
-    assert!(out.stdout.is_empty());
+    assert_input_error(&out, key, "");
 }
 
 #[test]
@@ -245,16 +195,7 @@ fn six_dof_and_torsional_models_run() {
             .replace("discard_cycles = 100", "discard_cycles = 20")
             .replace("keep_cycles = 200", "keep_cycles = 20");
         let case = write_case(dir.path(), &format!("{kind}.toml"), &text);
-        let out = bin()
-            .args(["simulate", case.to_str().unwrap(), "--json"])
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{kind}: {}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let v = json_of(["simulate", case.to_str().unwrap(), "--json"]);
         assert_eq!(v["model"], kind);
         assert!(v["rms_mesh_acceleration_m_s2"].as_f64().unwrap() > 0.0);
     }
@@ -303,11 +244,7 @@ fn right_half_keys_are_checked_and_com_axial_reported() {
             .args(["simulate", case.to_str().unwrap(), "--json"])
             .output()
             .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        assert_success(&out);
         serde_json::from_slice(&out.stdout).unwrap()
     };
     let v = run("four.toml", &four);
@@ -339,11 +276,7 @@ fn nondimensional_option_gives_the_dimensional_answer_in_si() {
             .args(["simulate", case.to_str().unwrap(), "--json"])
             .output()
             .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        assert_success(&out);
         serde_json::from_slice(&out.stdout).unwrap()
     };
     let a = run("dim.toml", &base);

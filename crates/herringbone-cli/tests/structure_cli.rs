@@ -1,11 +1,10 @@
 //! CLI tests of `herringbone modal` (shaft/housing) and `herringbone response`.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_herringbone"))
-}
+mod common;
+use common::{assert_input_error, assert_success, bin, json_of};
+use std::process::Command;
 
 fn examples() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples")
@@ -21,20 +20,11 @@ fn gmsh_available() -> bool {
 
 #[test]
 fn modal_shafts_json() {
-    let out = bin()
-        .args([
-            "modal",
-            examples().join("paper001_shafts.toml").to_str().unwrap(),
-            "--json",
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = json_of([
+        "modal",
+        examples().join("paper001_shafts.toml").to_str().unwrap(),
+        "--json",
+    ]);
     let f = v["natural_frequencies_hz"].as_array().unwrap();
     assert_eq!(f.len(), 10);
     // the bearings leave the rotation about the axis free: mode 1 is rigid (0 Hz)
@@ -110,11 +100,7 @@ fn housing_modal_and_response_from_geo() {
         .arg(dir.path().join("modal"))
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let f: Vec<f64> = v["natural_frequencies_hz"]
         .as_array()
@@ -136,11 +122,7 @@ fn housing_modal_and_response_from_geo() {
         .arg(dir.path().join("resp"))
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let pts = v["points"].as_array().unwrap();
     assert_eq!(pts.len(), 6);
@@ -175,14 +157,7 @@ fn housing_modal_and_response_from_geo() {
 
 fn expect_input_error(args: &[&str], key: &str) {
     let out = bin().args(args).output().unwrap();
-    assert_eq!(
-        out.status.code(),
-        Some(2),
-        "stderr: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let e = String::from_utf8_lossy(&out.stderr);
-    assert!(e.contains(key), "stderr does not name {key}: {e}");
+    assert_input_error(&out, key, "");
 }
 
 #[test]
@@ -281,16 +256,7 @@ fn shaft_response_harmonic_and_csv() {
         dir.path(),
         "force_at = \"mid\"\nforce_direction = [0.0, 1.0, 0.0]\nharmonic_force_n = 1000.0\nmesh_frequency_hz = 5.0\ndamping_ratio = 0.05\nresidual_flexibility = true\n",
     );
-    let out = bin()
-        .args(["response", case.to_str().unwrap(), "--json"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = json_of(["response", case.to_str().unwrap(), "--json"]);
     assert_eq!(v["shaft"], "s");
     let ra = channel(&v, "a", "y")["harmonic_bearing_force_n"][0]
         .as_f64()
@@ -324,11 +290,7 @@ fn shaft_response_harmonic_and_csv() {
         .arg(dir.path().join("r"))
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     let text = std::fs::read_to_string(dir.path().join("r/shaft_response.csv")).unwrap();
     let head: Vec<&str> = text.lines().next().unwrap().split(',').collect();
     let last: Vec<f64> = text
@@ -361,8 +323,6 @@ fn shaft_response_input_errors() {
             .args(["response", case.to_str().unwrap()])
             .output()
             .unwrap();
-        assert_eq!(out.status.code(), Some(2), "{resp}: {}", String::from_utf8_lossy(&out.stderr));
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert!(err.contains(key), "{resp}: {err}");
+        assert_input_error(&out, key, "");
     }
 }
