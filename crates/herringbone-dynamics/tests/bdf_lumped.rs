@@ -1,16 +1,11 @@
 //! The stiff integrator on the lumped models: BDF reproduces the explicit
 //! methods' answer, and on stiff supports it needs far fewer steps.
 
-use herringbone_dynamics::case;
 use herringbone_dynamics::sim::{run_rms, Atol, Method, RunSettings};
-use herringbone_dynamics::twelve::{Model12, Params12};
+use herringbone_dynamics::twelve::Model12;
 
-const CASE: &str = include_str!("../../../examples/bench_12dof_lumped.toml");
-
-fn bench_params() -> Params12 {
-    let c = case::read(CASE, "bench.toml").unwrap();
-    c.params12(None, &Default::default()).unwrap()
-}
+mod common;
+use common::bench_params;
 
 fn settings(method: Method) -> RunSettings {
     RunSettings {

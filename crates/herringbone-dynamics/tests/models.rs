@@ -9,12 +9,8 @@ use herringbone_dynamics::twelve::{backlash, Model12, Params12};
 use herringbone_ode::rk::{dp54_sampled, Dp54, Dp54Options};
 use herringbone_ode::OdeSystem;
 
-const CASE: &str = include_str!("../../../examples/bench_12dof_lumped.toml");
-
-fn bench_params() -> Params12 {
-    let c = case::read(CASE, "bench.toml").unwrap();
-    c.params12(None, &Default::default()).unwrap()
-}
+mod common;
+use common::{bench_params, CASE};
 
 fn rk4(discard: u32, keep: u32) -> RunSettings {
     RunSettings {

@@ -1,17 +1,12 @@
 //! The nondimensional form gives the dimensional answer.
 
-use herringbone_dynamics::case;
 use herringbone_dynamics::nondim::{scales, Nondim};
 use herringbone_dynamics::sim::{run_rms, Atol, GearModel, Method, RunSettings};
 use herringbone_dynamics::six::{Model6, SixOptions};
-use herringbone_dynamics::twelve::{Model12, Params12};
+use herringbone_dynamics::twelve::Model12;
 
-const CASE: &str = include_str!("../../../examples/bench_12dof_lumped.toml");
-
-fn bench_params() -> Params12 {
-    let c = case::read(CASE, "bench.toml").unwrap();
-    c.params12(None, &Default::default()).unwrap()
-}
+mod common;
+use common::bench_params;
 
 fn settings(method: Method) -> RunSettings {
     RunSettings {

@@ -401,16 +401,7 @@ pub fn housing_response(
             );
         }
     }
-    let omega: Vec<f64> = modes
-        .eigenvalues
-        .iter()
-        .map(|l| l.max(0.0).sqrt())
-        .collect();
-    let zeta: Vec<f64> = omega
-        .iter()
-        .enumerate()
-        .map(|(k, &w)| rc.damping.ratio(k, w))
-        .collect();
+    let (omega, zeta) = modal_omega_zeta(modes, rc);
     // Residual flexibility: load vectors of the force channels, their static
     // correction vectors, and the matrix R (outputs × channels).
     let residual_vectors: Vec<Vec<f64>> = if rc.residual_flexibility {
@@ -745,16 +736,7 @@ pub fn shaft_response(
     } else {
         Vec::new()
     };
-    let omega: Vec<f64> = modes
-        .eigenvalues
-        .iter()
-        .map(|l| l.max(0.0).sqrt())
-        .collect();
-    let zeta: Vec<f64> = omega
-        .iter()
-        .enumerate()
-        .map(|(k, &w)| rc.damping.ratio(k, w))
-        .collect();
+    let (omega, zeta) = modal_omega_zeta(modes, rc);
     let basis = ModalBasis {
         omega,
         zeta,
@@ -880,4 +862,20 @@ pub fn shaft_response(
 
 fn dot3(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// Natural circular frequencies ω_k = √max(λ_k, 0) (rigid-body modes at 0) and the
+/// modal damping ratios of the response case for them.
+fn modal_omega_zeta(modes: &Modes, rc: &ResponseCase) -> (Vec<f64>, Vec<f64>) {
+    let omega: Vec<f64> = modes
+        .eigenvalues
+        .iter()
+        .map(|l| l.max(0.0).sqrt())
+        .collect();
+    let zeta = omega
+        .iter()
+        .enumerate()
+        .map(|(k, &w)| rc.damping.ratio(k, w))
+        .collect();
+    (omega, zeta)
 }

@@ -1,0 +1,16 @@
+//! The bench case shared by the dynamics tests.
+
+// Each test binary includes this module and uses a subset of it.
+#![allow(dead_code)]
+
+use herringbone_dynamics::case;
+use herringbone_dynamics::twelve::Params12;
+
+/// ../shared/bench/params.json through `[lumped]`.
+pub const CASE: &str = include_str!("../../../../examples/bench_12dof_lumped.toml");
+
+/// The bench case's 12-DOF parameters.
+pub fn bench_params() -> Params12 {
+    let c = case::read(CASE, "bench.toml").unwrap();
+    c.params12(None, &Default::default()).unwrap()
+}
