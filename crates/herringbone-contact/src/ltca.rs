@@ -872,12 +872,21 @@ pub fn mesh_cycle(pair: &GearPair, st: &StiffnessSettings) -> Result<MeshCycle> 
     mesh_cycle_with(pair, st, &mut ws)
 }
 
+/// How many mesh cycles this process has computed (every [`mesh_cycle_with`] call):
+/// lets a test prove that a pipeline runs the LTCA once per case.
+pub fn cycle_invocations() -> usize {
+    CYCLE_INVOCATIONS.load(std::sync::atomic::Ordering::Relaxed)
+}
+
+static CYCLE_INVOCATIONS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+
 /// [`mesh_cycle`] with caller-provided scratch memory.
 pub fn mesh_cycle_with(
     pair: &GearPair,
     st: &StiffnessSettings,
     ws: &mut CycleWorkspace,
 ) -> Result<MeshCycle> {
+    CYCLE_INVOCATIONS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     let t2 = st.load_torque.unwrap_or(pair.operating.load_torque);
     if t2.is_nan() || t2 <= 0.0 {
         return Err(Error::input(

@@ -3,7 +3,7 @@
 //! Every key is documented in docs/config.md.
 
 use crate::compliance::ContactLaw;
-use herringbone_core::{check, parse_sections, Error, Result};
+use herringbone_core::{check, Doc, Error, Result};
 use serde::Deserialize;
 
 #[derive(Debug, Deserialize, Default)]
@@ -150,7 +150,12 @@ fn amount(key: &str, v: Option<f64>) -> Result<f64> {
 impl StiffnessSettings {
     /// Read `[stiffness]` from the whole case text (absent: defaults).
     pub fn from_case(text: &str, file: &str) -> Result<Self> {
-        let view: View = parse_sections(text, file)?;
+        Self::from_doc(&Doc::parse(text, file)?)
+    }
+
+    /// Read `[stiffness]` from a parsed case (absent: defaults).
+    pub fn from_doc(doc: &Doc) -> Result<Self> {
+        let view: View = doc.view()?;
         let raw = view.stiffness.unwrap_or_default();
         let mut s = StiffnessSettings::default();
         if let Some(v) = raw.positions {

@@ -38,6 +38,14 @@ pub enum Error {
     /// Reading or writing a file failed.
     #[error("{path}: {message}")]
     Io { path: String, message: String },
+    /// Several independent problems of one case, reported together (one per line).
+    #[error("{}", join_lines(.0))]
+    Many(Vec<Error>),
+}
+
+fn join_lines(errors: &[Error]) -> String {
+    let lines: Vec<String> = errors.iter().map(|e| e.to_string()).collect();
+    lines.join("\n")
 }
 
 /// Result with the herringbone [`Error`].
@@ -77,7 +85,11 @@ impl Error {
 
     /// True for errors caused by bad input (exit status 2 in the CLI).
     pub fn is_input(&self) -> bool {
-        matches!(self, Error::Input { .. } | Error::Syntax { .. })
+        match self {
+            Error::Input { .. } | Error::Syntax { .. } => true,
+            Error::Many(list) => list.iter().all(Error::is_input),
+            _ => false,
+        }
     }
 
     /// Prefix the key of an input error with a section, e.g. `pinion` + `teeth`.

@@ -12,7 +12,7 @@
 use crate::excitation::{self, ImpactPulse};
 use crate::sim::{Atol, Method, RunSettings};
 use crate::twelve::Params12;
-use herringbone_core::{check, parse_sections, Error, Result};
+use herringbone_core::{check, Doc, Error, Result};
 use serde::Deserialize;
 
 #[derive(Debug, Clone, Deserialize, Default)]
@@ -240,7 +240,13 @@ fn count(key: &str, v: Option<f64>, default: u32, lo: i64, hi: i64) -> Result<u3
 /// Read the dynamics sections of a case. `file` names the source (a path: CSV
 /// files are read relative to it).
 pub fn read(text: &str, file: &str) -> Result<DynamicsCase> {
-    let v: View = parse_sections(text, file)?;
+    read_doc(&Doc::parse(text, file)?)
+}
+
+/// [`read`] of a parsed case (`doc.file()` locates relative CSV paths).
+pub fn read_doc(doc: &Doc) -> Result<DynamicsCase> {
+    let file = doc.file();
+    let v: View = doc.view()?;
     let model = v.model.unwrap_or_default();
     let kind = match model.kind.as_deref() {
         None | Some("12dof") => Kind::TwelveDof,

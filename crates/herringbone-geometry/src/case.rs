@@ -6,7 +6,7 @@
 //! validates everything that depends on more than one key.
 
 use crate::pair::{CenterDistanceSpec, GearPair, GearSpec, MaterialSpec, OperatingSpec, PairSpec};
-use herringbone_core::{check, parse_sections, Error, Result};
+use herringbone_core::{check, Doc, Error, Result};
 use serde::Deserialize;
 
 #[derive(Debug, Clone, Deserialize)]
@@ -73,13 +73,23 @@ pub const DEFAULT_ROOT_RADIUS_COEFFICIENT: f64 = 0.38;
 ///
 /// `file` names the source in syntax messages (a path or `<built-in example>`).
 pub fn from_case(text: &str, file: &str) -> Result<GearPair> {
-    GearPair::new(&spec_from_case(text, file)?)
+    from_doc(&Doc::parse(text, file)?)
+}
+
+/// The validated gear pair of a parsed case.
+pub fn from_doc(doc: &Doc) -> Result<GearPair> {
+    GearPair::new(&spec_from_doc(doc)?)
 }
 
 /// The case's pair in SI units, checked key by key but not yet as a whole (use
 /// [`GearPair::new`]); useful to modify a case programmatically (sweeps, studies).
 pub fn spec_from_case(text: &str, file: &str) -> Result<PairSpec> {
-    let view: View = parse_sections(text, file)?;
+    spec_from_doc(&Doc::parse(text, file)?)
+}
+
+/// [`spec_from_case`] of a parsed case.
+pub fn spec_from_doc(doc: &Doc) -> Result<PairSpec> {
+    let view: View = doc.view()?;
     let pair = view
         .pair
         .ok_or_else(|| Error::input("pair", "<missing>", "the case needs a [pair] section"))?;

@@ -5,7 +5,7 @@
 //! the LTCA would give, for users who have them from their own FE or test, and apply
 //! to both helical halves.
 
-use herringbone_core::{check, parse_sections, Error, Result};
+use herringbone_core::{check, Doc, Error, Result};
 use serde::Deserialize;
 
 #[derive(Debug, Clone, Deserialize, Default)]
@@ -108,7 +108,12 @@ impl Default for ImpactOptions {
 
 /// Read and validate `[impact]` from the whole case text.
 pub fn options_from_case(text: &str, file: &str) -> Result<ImpactOptions> {
-    let view: View = parse_sections(text, file)?;
+    options_from_doc(&Doc::parse(text, file)?)
+}
+
+/// Read and validate `[impact]` from a parsed case.
+pub fn options_from_doc(doc: &Doc) -> Result<ImpactOptions> {
+    let view: View = doc.view()?;
     let raw = view.impact.unwrap_or_default();
     let mut o = ImpactOptions::default();
     if let Some(s) = raw.inertia_share {

@@ -29,7 +29,7 @@ pub mod study;
 pub use config::{options_from_case, ComplianceDefinition, ImpactOptions, InertiaShare};
 pub use corner::{corner_contact, impact_velocity, CornerContact, MeshGeometry};
 pub use excitation::{impact_force_table, ImpactPulse};
-pub use ltca::mesh_in_states;
+pub use ltca::{mesh_in_states, mesh_in_states_from, needs_cycle};
 pub use mechanics::{equivalent_mass, impact, ImpactInputs, ImpactResult};
 pub use model::{analyse, mesh_geometry, HalfImpact, ImpactAnalysis, MeshInState};
 pub use sharing::{EnteringPair, ImpactWindow};
@@ -46,6 +46,20 @@ pub fn from_case(text: &str, file: &str) -> herringbone_core::Result<ImpactAnaly
     let opts = options_from_case(text, file)?;
     let states = mesh_in_states(&pair, text, file, &opts)?;
     analyse(&pair, states, &opts)
+}
+
+/// The impact of a pair from the LTCA's mesh `cycle` (computed with `stiffness`),
+/// without reading any text: the typed entry point of this stage. `cycle` may be
+/// `None` when `[impact]` gives the mesh-in deflection and both compliances
+/// ([`needs_cycle`]).
+pub fn analyse_cycle(
+    pair: &herringbone_geometry::GearPair,
+    cycle: Option<&herringbone_contact::MeshCycle>,
+    stiffness: &herringbone_contact::StiffnessSettings,
+    opts: &ImpactOptions,
+) -> herringbone_core::Result<ImpactAnalysis> {
+    let states = mesh_in_states_from(pair, cycle, stiffness.stagger, opts)?;
+    analyse(pair, states, opts)
 }
 
 /// Top-level case-file sections this stage reads.

@@ -9,22 +9,52 @@ use crate::sharing::EnteringPair;
 use herringbone_core::{check, Error, Result};
 use herringbone_geometry::GearPair;
 
+/// True if the impact needs the LTCA's mesh cycle: unless `[impact]` gives the
+/// mesh-in deflection and both compliances itself.
+pub fn needs_cycle(opts: &ImpactOptions) -> bool {
+    !(opts.mesh_in_deflection.is_some()
+        && opts.compliance_impacting_pair.is_some()
+        && opts.compliance_other_pairs.is_some())
+}
+
 /// The mesh-in states of the left and right half for `pair`; `text`/`file` is the
-/// case (its `[stiffness]` section configures the LTCA).
+/// case (its `[stiffness]` section configures the LTCA). Runs the LTCA; a caller
+/// that has the cycle uses [`mesh_in_states_from`].
 pub fn mesh_in_states(
     pair: &GearPair,
     text: &str,
     file: &str,
     opts: &ImpactOptions,
 ) -> Result<[MeshInState; 2]> {
-    if opts.mesh_in_deflection.is_some()
-        && opts.compliance_impacting_pair.is_some()
-        && opts.compliance_other_pairs.is_some()
-    {
+    if !needs_cycle(opts) {
+        return mesh_in_states_from(pair, None, 0.0, opts);
+    }
+    let st = herringbone_contact::StiffnessSettings::from_case(text, file)?;
+    let cycle = herringbone_contact::mesh_cycle(pair, &st)?;
+    mesh_in_states_from(pair, Some(&cycle), st.stagger, opts)
+}
+
+/// The mesh-in states of both halves from the LTCA's `cycle` (computed with
+/// `[stiffness]` stagger `stagger`), with the `[impact]` overrides applied. `cycle`
+/// may be `None` only when [`needs_cycle`] is false.
+pub fn mesh_in_states_from(
+    pair: &GearPair,
+    cycle: Option<&herringbone_contact::MeshCycle>,
+    stagger: f64,
+    opts: &ImpactOptions,
+) -> Result<[MeshInState; 2]> {
+    if !needs_cycle(opts) {
         let s = apply_overrides(None, opts)?;
         return Ok([s, s]);
     }
-    let base = ltca_states(pair, text, file, opts)?;
+    let cycle = cycle.ok_or_else(|| {
+        Error::input(
+            "impact",
+            "<no LTCA cycle>",
+            "the impact needs the LTCA's mesh cycle unless impact.mesh_in_deflection_um and both compliances are given",
+        )
+    })?;
+    let base = ltca_states(pair, cycle, stagger, opts)?;
     Ok([
         apply_overrides(Some(base[0]), opts)?,
         apply_overrides(Some(base[1]), opts)?,
@@ -39,13 +69,11 @@ pub fn mesh_in_states(
 /// impact window ([`crate::sharing`], default) or at that first loaded position.
 pub fn ltca_states(
     pair: &GearPair,
-    text: &str,
-    file: &str,
+    cycle: &herringbone_contact::MeshCycle,
+    stagger: f64,
     opts: &ImpactOptions,
 ) -> Result<[MeshInState; 2]> {
-    let st = herringbone_contact::StiffnessSettings::from_case(text, file)?;
-    let cycle = herringbone_contact::mesh_cycle(pair, &st)?;
-    let stagger = [0.0, st.stagger];
+    let stagger = [0.0, stagger];
     let mut out = [None, None];
     for (h, slot) in out.iter_mut().enumerate() {
         let m = &cycle.mesh_in[h];

@@ -5,7 +5,7 @@
 //! MSC Adams (documented in docs/config.md).
 
 use crate::adams::{Friction, Impact};
-use herringbone_core::{check, parse_sections, Error, Result};
+use herringbone_core::{check, Doc, Error, Result};
 use serde::Deserialize;
 
 #[derive(Debug, Clone, Default, Deserialize)]
@@ -247,7 +247,22 @@ impl MultibodyConfig {
         load_torque: f64,
         total_width: f64,
     ) -> Result<Self> {
-        let view: View = parse_sections(text, file)?;
+        Self::from_doc(
+            &Doc::parse(text, file)?,
+            pinion_speed,
+            load_torque,
+            total_width,
+        )
+    }
+
+    /// [`MultibodyConfig::from_case`] of a parsed case.
+    pub fn from_doc(
+        doc: &Doc,
+        pinion_speed: f64,
+        load_torque: f64,
+        total_width: f64,
+    ) -> Result<Self> {
+        let view: View = doc.view()?;
         let raw = view.multibody.unwrap_or_default();
         let end_time = check("multibody.end_time_s", raw.end_time_s.unwrap_or(0.5)).positive()?;
         let output_steps = check(

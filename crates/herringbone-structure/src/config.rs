@@ -5,7 +5,7 @@ use crate::beam::{Bearing, Disk, Segment, Shaft};
 use crate::housing::Coupling;
 use crate::response::Damping;
 use crate::tet::Material;
-use herringbone_core::{check, parse_sections, Error, Result};
+use herringbone_core::{check, Doc, Error, Result};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
@@ -123,7 +123,12 @@ pub struct View {
 }
 
 pub fn view(text: &str, file: &str) -> Result<View> {
-    parse_sections::<View>(text, file)
+    Doc::parse(text, file)?.view()
+}
+
+/// This stage's view of a parsed case.
+pub fn view_doc(doc: &Doc) -> Result<View> {
+    doc.view()
 }
 
 /// A validated shaft with its mode count.

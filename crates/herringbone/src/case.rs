@@ -72,23 +72,7 @@ impl Case {
 
     /// Every top-level key must be a known section.
     pub fn check_sections(&self) -> Result<()> {
-        let table = self.table()?;
-        let known = known_sections();
-        for key in table.keys() {
-            if !known.contains(&key.as_str()) {
-                let hint = input::closest(key, &known)
-                    .map(|c| format!(" (did you mean `[{c}]`?)"))
-                    .unwrap_or_default();
-                let mut sorted = known.clone();
-                sorted.sort_unstable();
-                return Err(Error::input(
-                    key.as_str(),
-                    "<section>",
-                    format!("unknown section; allowed: {}{hint}", sorted.join(", ")),
-                ));
-            }
-        }
-        Ok(())
+        check_sections(&herringbone_core::Doc::parse(&self.text, &self.file)?)
     }
 
     /// A string value at a dotted path, if present (`model.kind`).
@@ -116,4 +100,24 @@ impl Case {
     pub fn has_section(&self, name: &str) -> Result<bool> {
         Ok(self.table()?.contains_key(name))
     }
+}
+
+/// Every top-level key of a parsed case must be a section some stage reads.
+pub fn check_sections(doc: &herringbone_core::Doc) -> Result<()> {
+    let known = known_sections();
+    for key in doc.sections() {
+        if !known.contains(&key) {
+            let hint = input::closest(key, &known)
+                .map(|c| format!(" (did you mean `[{c}]`?)"))
+                .unwrap_or_default();
+            let mut sorted = known.clone();
+            sorted.sort_unstable();
+            return Err(Error::input(
+                key,
+                "<section>",
+                format!("unknown section; allowed: {}{hint}", sorted.join(", ")),
+            ));
+        }
+    }
+    Ok(())
 }

@@ -19,5 +19,12 @@ pub use herringbone_report as report;
 pub use herringbone_structure as structure;
 
 pub mod case;
+pub mod inputs;
 pub mod pipeline;
+pub mod run;
+pub mod stages;
 pub mod sweep;
+
+pub use case::Case;
+pub use inputs::Inputs;
+pub use run::{run, run_with, Analysis, Outcome, SCHEMA_VERSION};

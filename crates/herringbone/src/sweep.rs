@@ -16,6 +16,15 @@ use rayon::prelude::*;
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 
+/// A sweep to run: the keys and their values, where to write, and whether to draw
+/// a progress bar.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepSpec {
+    pub keys: Vec<SweepKey>,
+    pub out_dir: Option<PathBuf>,
+    pub progress_bar: bool,
+}
+
 /// One swept key and its values.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweepKey {

@@ -1,0 +1,110 @@
+//! [`Inputs`]: a case validated once, as a whole, into the stages' SI settings.
+//!
+//! `Inputs::from_case` parses the TOML text once ([`herringbone_core::Doc`]), checks
+//! the top-level section names, and lets every stage validate its own sections
+//! from that one parse. Independent problems are reported together
+//! ([`herringbone_core::Collect`]); every message names the user's key. Past this
+//! point no stage sees text or raw TOML structs.
+
+use crate::case::Case;
+use herringbone_core::{Collect, Doc, Error, Result};
+
+/// A validated case.
+#[derive(Debug, Clone)]
+pub struct Inputs {
+    /// The case as given (text, source name): provenance, and what sweeps edit.
+    pub case: Case,
+    /// The gear pair, if the case has one (`[pair]`, `[pinion]`, `[gear]`,
+    /// `[operating]`; a `[lumped]` or structure-only case has none).
+    pub pair: Option<herringbone_geometry::GearPair>,
+    /// `[stiffness]` (LTCA settings; defaults when absent).
+    pub stiffness: herringbone_contact::StiffnessSettings,
+    /// `[impact]` (defaults when absent).
+    pub impact: herringbone_impact::ImpactOptions,
+    /// `[model]`, `[run]`, `[lumped]`, `[bearings]`, `[damping]`, `[mesh]`.
+    pub dynamics: herringbone_dynamics::case::DynamicsCase,
+    /// `[multibody]`, validated when `model.kind = "multibody"`.
+    pub multibody: Option<herringbone_multibody::config::MultibodyConfig>,
+    /// `[[shaft]]`, `[housing]`, `[response]`.
+    pub structure: herringbone_structure::config::View,
+    /// Warnings of the validation (e.g. interference within rounding).
+    pub warnings: Vec<String>,
+}
+
+/// The sections that make a gear pair.
+const PAIR_SECTIONS: &[&str] = &["pair", "pinion", "gear", "operating"];
+
+impl Inputs {
+    /// Validate a whole case.
+    pub fn from_case(case: &Case) -> Result<Inputs> {
+        let doc = Doc::parse(&case.text, &case.file)?;
+        crate::case::check_sections(&doc)?;
+        let mut c = Collect::new();
+        let has_pair = PAIR_SECTIONS.iter().any(|s| doc.has_section(s));
+        let pair = if has_pair {
+            c.take(herringbone_geometry::case::from_doc(&doc))
+        } else {
+            None
+        };
+        let stiffness = c.take(herringbone_contact::StiffnessSettings::from_doc(&doc));
+        let impact = c.take(herringbone_impact::config::options_from_doc(&doc));
+        let dynamics = c.take(herringbone_dynamics::case::read_doc(&doc));
+        let multibody = if doc.get_str("model.kind")?.as_deref() == Some("multibody") {
+            match &pair {
+                Some(p) => c.take(herringbone_multibody::config::MultibodyConfig::from_doc(
+                    &doc,
+                    p.operating.pinion_speed,
+                    p.operating.load_torque,
+                    2.0 * p.face_width + p.groove_width,
+                )),
+                None => {
+                    if !has_pair {
+                        c.push(missing_pair());
+                    }
+                    None
+                }
+            }
+        } else {
+            None
+        };
+        let structure = c.take(herringbone_structure::config::view_doc(&doc));
+        let (Some(stiffness), Some(impact), Some(dynamics), Some(structure)) =
+            (stiffness, impact, dynamics, structure)
+        else {
+            return c.finish(()).and_then(|()| unreachable_inputs());
+        };
+        let warnings = pair
+            .as_ref()
+            .map(|p| p.warnings.clone())
+            .unwrap_or_default();
+        c.finish(Inputs {
+            case: case.clone(),
+            pair,
+            stiffness,
+            impact,
+            dynamics,
+            multibody,
+            structure,
+            warnings,
+        })
+    }
+
+    /// The gear pair, or the input error a pair-less case gets from an analysis that
+    /// needs one.
+    pub fn pair(&self) -> Result<&herringbone_geometry::GearPair> {
+        self.pair.as_ref().ok_or_else(missing_pair)
+    }
+}
+
+fn missing_pair() -> Error {
+    Error::input("pair", "<missing>", "the case needs a [pair] section")
+}
+
+/// A failed section always leaves an error in the collector; this is never reached.
+fn unreachable_inputs() -> Result<Inputs> {
+    Err(Error::input(
+        "<case>",
+        "<invalid>",
+        "the case did not validate (internal: no error was recorded)",
+    ))
+}
