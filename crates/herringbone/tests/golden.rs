@@ -1,0 +1,133 @@
+//! Every example gives the numbers it gave before the typed pipeline.
+//!
+//! `tests/golden/<example>__<command>.json` is the `--json` output of the
+//! pre-pipeline binary (commit 43265be) for every example and command that
+//! succeeded there, except the three Gmsh housing modal runs (a minute each in a
+//! debug build; `structure_cli.rs` covers the housing). Each is recomputed here
+//! through `Inputs::from_case` → `run` → `Outcome::to_json` and compared number
+//! by number.
+//!
+//! Tolerance: relative 1e-12 (with an absolute floor of 1e-12 × the largest
+//! magnitude of the same array or object, for values that cross zero). The
+//! pipeline runs the same arithmetic in the same order, so the numbers agree to
+//! the last bit on one machine; 1e-12 leaves room only for a different FMA
+//! contraction (herringbone-ode picks the AVX2/FMA copy at run time: the two paths
+//! differ by ~2e-14, tests/fma_paths.rs). Keys may be added (the new JSON is a
+//! superset); none may disappear. Exceptions, each with its reason:
+//! * `wall_time_s`: a measurement;
+//! * keys listed in [`SPECTRUM_FIXES`]: the one spectrum now doubles no DC or
+//!   Nyquist bin and uses the periodic Hann window everywhere (docs/validation.md).
+
+use herringbone::{run, Analysis, Case, Inputs};
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+
+/// Keys whose values changed with the documented spectrum-scaling fix.
+const SPECTRUM_FIXES: &[&str] = &[];
+
+fn examples_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples")
+}
+
+fn analysis(command: &str) -> Analysis {
+    match command {
+        "geometry" => Analysis::Geometry,
+        "stiffness" => Analysis::Stiffness,
+        "impact" => Analysis::Impact,
+        "simulate" => Analysis::Simulate,
+        "modal" => Analysis::Modal,
+        "response" => Analysis::Response { forces: None },
+        other => panic!("unknown command {other}"),
+    }
+}
+
+fn case_path(example: &str) -> PathBuf {
+    let top = examples_dir().join(format!("{example}.toml"));
+    if top.exists() {
+        top
+    } else {
+        examples_dir().join("housing").join(format!("{example}.toml"))
+    }
+}
+
+/// Largest magnitude among the numbers directly in `v` (an array or object).
+fn scale_of(v: &Value) -> f64 {
+    let nums: Vec<f64> = match v {
+        Value::Array(a) => a.iter().filter_map(Value::as_f64).collect(),
+        Value::Object(m) => m.values().filter_map(Value::as_f64).collect(),
+        _ => vec![],
+    };
+    nums.iter().fold(0.0f64, |a, &b| a.max(b.abs()))
+}
+
+fn compare(path: &str, want: &Value, got: &Value, scale: f64, diffs: &mut Vec<String>) {
+    let key = path.rsplit('.').next().unwrap_or(path);
+    if key == "wall_time_s" || SPECTRUM_FIXES.contains(&key) {
+        return;
+    }
+    match (want, got) {
+        (Value::Object(a), Value::Object(b)) => {
+            let s = scale_of(want);
+            for (k, va) in a {
+                match b.get(k) {
+                    Some(vb) => compare(&format!("{path}.{k}"), va, vb, s, diffs),
+                    None => diffs.push(format!("{path}.{k}: missing")),
+                }
+            }
+        }
+        (Value::Array(a), Value::Array(b)) => {
+            if a.len() != b.len() {
+                diffs.push(format!("{path}: length {} -> {}", a.len(), b.len()));
+                return;
+            }
+            let s = scale_of(want);
+            for (i, (va, vb)) in a.iter().zip(b).enumerate() {
+                compare(&format!("{path}[{i}]"), va, vb, s, diffs);
+            }
+        }
+        (Value::Number(x), Value::Number(y)) => {
+            let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
+            let tol = 1e-12 * x.abs().max(y.abs()).max(scale);
+            if (x - y).abs() > tol {
+                diffs.push(format!("{path}: {x:e} -> {y:e}"));
+            }
+        }
+        (a, b) if a == b => {}
+        (a, b) => diffs.push(format!("{path}: {a} -> {b}")),
+    }
+}
+
+#[test]
+fn every_example_reproduces_its_pre_pipeline_numbers() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "json"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 50, "golden files missing: {}", files.len());
+    let mut failures = Vec::new();
+    for f in &files {
+        let stem = f.file_stem().unwrap().to_str().unwrap();
+        let (example, command) = stem.split_once("__").unwrap();
+        let want: Value = serde_json::from_str(&std::fs::read_to_string(f).unwrap()).unwrap();
+        let case = Case::load(&case_path(example)).unwrap();
+        let got = Inputs::from_case(&case)
+            .and_then(|i| run(&i, &analysis(command)))
+            .and_then(|o| o.to_json());
+        match got {
+            Ok(got) => {
+                let mut diffs = Vec::new();
+                compare(stem, &want, &got, 0.0, &mut diffs);
+                if !diffs.is_empty() {
+                    let n = diffs.len();
+                    diffs.truncate(8);
+                    failures.push(format!("{stem}: {n} differences: {}", diffs.join("; ")));
+                }
+            }
+            Err(e) => failures.push(format!("{stem}: failed: {e}")),
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
