@@ -305,7 +305,7 @@ pub fn involute_polar_angle(base_radius: f64, r: f64) -> f64 {
 
 /// Limit points of the path of contact on the line of action, as distances from
 /// the pinion's tangent point T₁ towards T₂ (m), for the pinion driving.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PathOfContact {
     /// T₁T₂ = a_w sin α_wt.
     pub line_of_action_length: f64,
@@ -390,6 +390,8 @@ pub struct GearPair {
     pub operating: Operating,
     /// Warnings found in validation (the CLI prints them on stderr).
     pub warnings: Vec<String>,
+    /// The spec the pair was built from (studies modify it and rebuild the pair).
+    pub spec: PairSpec,
 }
 
 /// Printed profile shifts are rounded, so a handbook pair given with its centre
@@ -544,6 +546,7 @@ impl GearPair {
             normal_backlash: j_bn,
             operating: spec.operating,
             warnings,
+            spec: spec.clone(),
         };
         crate::checks::check_pair(pair, spec)
     }
