@@ -71,7 +71,7 @@ pub struct SectionIntegrals {
 }
 
 /// The compliance parts of one slice, per unit face width (m²/N · m = m/N times m).
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SliceCompliance {
     pub bending: f64,
     pub shear: f64,

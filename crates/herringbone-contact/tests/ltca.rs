@@ -22,7 +22,27 @@ fn case(replacements: &[(&str, &str)], stiffness: &str) -> String {
 }
 
 fn run(text: &str) -> (GearPair, StiffnessSettings, MeshCycle) {
-    herringbone_contact::run_case(text, "test.toml").unwrap()
+    let doc = herringbone_core::Doc::parse(text, "test.toml").unwrap();
+    let pair = herringbone_geometry::from_doc(&doc).unwrap();
+    let st = StiffnessSettings::from_doc(&doc).unwrap();
+    let cycle = herringbone_contact::mesh_cycle(&pair, &st).unwrap();
+    (pair, st, cycle)
+}
+
+#[test]
+fn stiffness_outcome_round_trips_through_json() {
+    let (pair, st, cycle) = run(&case(&[], "positions = 16\nslices = 8\n"));
+    let o = herringbone_contact::StiffnessOutcome::new(&pair, &st, cycle).unwrap();
+    let s = serde_json::to_string(&o).unwrap();
+    let back: herringbone_contact::StiffnessOutcome = serde_json::from_str(&s).unwrap();
+    assert_eq!(back, o);
+    let v = serde_json::to_value(&o.summary).unwrap();
+    assert_eq!(v["number_of_positions"], 16);
+    assert_eq!(v["positions"]["phase"].as_array().unwrap().len(), 16);
+    // Per-width stiffness in ISO's terms: k cos² β_b / b.
+    let cb = pair.base_helix_angle.cos();
+    let want = o.summary.mean_mesh_stiffness_n_per_m * cb * cb / (pair.face_width * 1e9);
+    assert!((o.summary.mesh_stiffness_per_width_n_per_mm_um - want).abs() < 1e-12 * want);
 }
 
 fn p2p(v: &[f64]) -> f64 {

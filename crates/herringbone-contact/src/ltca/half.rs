@@ -1,62 +1,17 @@
-//! TCA and LTCA of one helical half over a mesh cycle, and the herringbone pair as
-//! two halves in parallel.
-//!
-//! **Plane of action.** s is the coordinate along the transverse line of action from
-//! T₁ (tangency with the pinion base circle), z across the face of the half from its
-//! mesh-in end. The path of contact is s ∈ [s_A, s_E], s_A = T₁T₂ − √(r_a2² − r_b2²),
-//! s_E = √(r_a1² − r_b1²). Tooth pair j's contact line at mesh phase φ (fraction of
-//! the transverse base pitch p_bt) is s = s_A + (φ + j) p_bt − z tan β_b, the same
-//! convention as `GearPair::contact_lines` (phase 0 when a pair enters at the corner
-//! z = 0). The unloaded total contact ratio is ε_γ = (g_α + b tan β_b)/p_bt.
-//!
-//! **Slices.** The face is cut into N slices of width Δz; at slice i tooth pair j
-//! touches at s_ij. Each slice of each tooth is a spur tooth of the transverse
-//! profile with the per-width compliance c̃(s) of [`crate::compliance`] (bending,
-//! shear, axial compression over involute and fillet, Sainsot's fillet foundation
-//! with r_int from the bore or a clamped rim).
-//!
-//! **Coupling along the face.** Each tooth is a Winkler foundation k_w,i = 1/c̃_i per
-//! unit width with a Pasternak shear layer of stiffness k_G = λ² k̄_w (Ajmi & Velex
-//! 2005, Mech. Mach. Theory 40:173 use such an elastic foundation for wide-faced
-//! teeth): k_w w − (k_G w′)′ = p with free (w′ = 0) ends, discretised by finite
-//! differences. Its Green's function decays as e^{−|Δz|/λ}. The default λ = h_t/√2
-//! (h_t the tooth depth) gives the kernel the spread (variance) of the root-moment
-//! distribution sech(π z / 2h_t) of a cantilever plate under a point load (Jaramillo
-//! 1950, as used by Wellauer & Seireg 1960). A uniform load gives the uncoupled
-//! slicing result; a local load spreads; a load at a free end is more compliant.
-//! The tooth-pair compliance in the normal direction is
-//! C = cos² β_b (K₁⁻¹ + K₂⁻¹) + diag(c_H): the transverse slice force is F_n cos β_b
-//! and the normal deflection is the transverse one times cos β_b.
-//!
-//! **Initial separations** (normal, m): misalignment of the half and lead slope
-//! (linear in z), lead crowning C_β (2z/b − 1)², profile slope (linear in s), tip
-//! relief of each gear (linear in roll length from its start to the tip), and —
-//! outside [s_A, s_E] — the exact gap between the tip corner of one gear and the
-//! flank of the other, measured as the rotation of the mating gear needed to touch
-//! it (times its base radius, times cos β_b). Loaded teeth close that gap, which is
-//! how the contact ratio rises under load.
-//!
-//! **LTCA** at each position: [`crate::solver`] (exact QP). With Weber's contact law
-//! the contact compliance depends on the load; the exact linear complementarity
-//! problem is re-solved with the contact law linearised at the current forces
-//! (Newton's method) until the approach changes by less than 1e-10 relative and the
-//! forces by less than 1e-9 of the load (a fixed point of the nonlinear contact law;
-//! the contact conditions hold exactly at every step).
-//!
-//! Mesh stiffness k = F_n / δ_n (paper 001): δ_n = δ − δ₀ the elastic normal
-//! approach, δ the loaded TE (normal) and δ₀ = min e the unloaded TE.
+//! The model of one helical half ([`HalfModel`]: tooth sections, compliance tables,
+//! face coupling, initial separations) and its LTCA over one mesh cycle
+//! ([`HalfModel::cycle`] → [`HalfCycle`]). Equations in the [`super`] module docs.
 
+use super::{PATTERN_BINS_S, TABLE_POINTS};
 use crate::compliance::{ComplianceTable, ContactElastic, ContactLaw, ToothElastic};
 use crate::profile::ToothSection;
 use crate::settings::{FaceCoupling, HalfMisalignment, StiffnessSettings};
 use crate::solver::Workspace;
+use crate::thomas::{thomas_factor, thomas_unit};
 use herringbone_core::{Error, Result};
 use herringbone_geometry::GearPair;
+use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
-
-const TABLE_POINTS: usize = 257;
-/// Bins of the contact pattern across the path of contact.
-pub const PATTERN_BINS_S: usize = 80;
 
 /// The geometry and elasticity of one helical half, ready for the position loop.
 #[derive(Debug, Clone)]
@@ -333,7 +288,7 @@ impl HalfModel {
 }
 
 /// The loaded contact of one half over a mesh cycle.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct HalfCycle {
     /// Mesh stiffness k = F_n / δ_n per position (N/m).
     pub stiffness: Vec<f64>,
@@ -372,7 +327,7 @@ pub struct HalfCycle {
 }
 
 /// One loaded contact point.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ContactPoint {
     pub position: usize,
     pub pair: i32,
@@ -401,32 +356,6 @@ pub struct CycleWorkspace {
     f_lin: Vec<f64>,
     prev_force: Vec<f64>,
     ctmp: Vec<f64>,
-}
-
-/// Solve K x = rhs for the symmetric tridiagonal K = diag(d) − κ (off-diagonals),
-/// with the Thomas algorithm (K is diagonally dominant: no pivoting needed).
-fn thomas_factor(d: &[f64], kappa: f64, cp: &mut [f64], den: &mut [f64]) {
-    let n = d.len();
-    den[0] = d[0];
-    cp[0] = -kappa / d[0];
-    for i in 1..n {
-        den[i] = d[i] + kappa * cp[i - 1];
-        cp[i] = -kappa / den[i];
-    }
-}
-
-/// Solve K x = rhs in place with the factors of [`thomas_factor`]; the right-hand
-/// side is the unit vector at `start`, so the forward sweep starts there.
-fn thomas_unit(kappa: f64, cp: &[f64], den: &[f64], start: usize, x: &mut [f64]) {
-    let n = cp.len();
-    x.iter_mut().for_each(|v| *v = 0.0);
-    x[start] = 1.0 / den[start];
-    for i in start + 1..n {
-        x[i] = kappa * x[i - 1] / den[i];
-    }
-    for i in (0..n - 1).rev() {
-        x[i] -= cp[i] * x[i + 1];
-    }
 }
 
 impl HalfModel {
@@ -739,212 +668,8 @@ impl HalfModel {
     }
 
     /// Largest initial separation that was included (cutoff) — the exactness check.
-    fn cutoff_gap(&self) -> f64 {
+    pub(crate) fn cutoff_gap(&self) -> f64 {
         self.corner_gap_normal(self.s_lo)
             .min(self.corner_gap_normal(self.s_hi))
     }
-}
-
-/// The mesh-in state of a half for the impact model (paper 000's q_s, q_r).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct MeshInState {
-    /// Phase (fraction of p_bt) where it was taken: the first position ≥ 0 where
-    /// the entering pair carries load (0 unless tip relief delays it).
-    pub phase: f64,
-    /// Loaded TE (normal) there: the normal tooth deflection at impact (m).
-    pub loaded_te: f64,
-    /// Elastic normal approach δ_n (m).
-    pub elastic_approach: f64,
-    /// Load sharing ratio of the entering pair.
-    pub load_sharing_ratio: f64,
-    /// q_s = δ_n / F_s = 1/(LSR k): compliance of the entering pair (m/N).
-    pub compliance_single_pair: f64,
-    /// q_r = δ_n / (F − F_s): combined compliance of the pairs already in contact (m/N).
-    pub compliance_other_pairs: f64,
-    /// Mesh stiffness k there (N/m).
-    pub mesh_stiffness: f64,
-    pub unloaded_contact_ratio: f64,
-    pub loaded_contact_ratio: f64,
-}
-
-/// TCA/LTCA of the herringbone pair over one mesh cycle.
-#[derive(Debug, Clone)]
-pub struct MeshCycle {
-    /// Phase of each position, fraction of the transverse base pitch (0 = mesh-in of
-    /// the left half's pair 0).
-    pub phase: Vec<f64>,
-    /// [left, right].
-    pub halves: [HalfCycle; 2],
-    /// k_left + k_right at each phase (N/m): the two halves in parallel.
-    pub herringbone_stiffness: Vec<f64>,
-    pub herringbone_mean_stiffness: f64,
-    /// Pinion rotation of one mesh cycle 2π/z₁ (rad).
-    pub mesh_period_pinion_angle: f64,
-    pub transverse_base_pitch: f64,
-    /// Normal load per half F_n/2 (N) (floating pinion: equal load per half).
-    pub normal_load_per_half: f64,
-    /// Load torque on the driven gear used (N m).
-    pub load_torque: f64,
-    /// Mesh-in state of [left, right].
-    pub mesh_in: [MeshInState; 2],
-    pub slices: usize,
-    pub positions: usize,
-    /// Compliance parts per unit width at mid-flank [pinion, gear] (m²/N).
-    pub parts_mid: [crate::compliance::SliceCompliance; 2],
-    /// Sainsot's h_f for [pinion, gear].
-    pub body_ratio: [f64; 2],
-}
-
-fn periodic_interp(v: &[f64], phase: f64) -> f64 {
-    let n = v.len();
-    let x = (phase - phase.floor()) * n as f64;
-    let k = (x.floor() as usize).min(n - 1);
-    let f = x - k as f64;
-    v[k] * (1.0 - f) + v[(k + 1) % n] * f
-}
-
-impl MeshCycle {
-    /// Herringbone stiffness at any phase (periodic linear interpolation), N/m.
-    pub fn herringbone_stiffness_at(&self, phase: f64) -> f64 {
-        periodic_interp(&self.herringbone_stiffness, phase)
-    }
-
-    /// Stiffness of half `h` (0 left, 1 right) at any phase, N/m.
-    pub fn half_stiffness_at(&self, h: usize, phase: f64) -> f64 {
-        periodic_interp(&self.halves[h].stiffness, phase)
-    }
-
-    /// Loaded TE (normal) of half `h` at any phase, m.
-    pub fn half_loaded_te_at(&self, h: usize, phase: f64) -> f64 {
-        periodic_interp(&self.halves[h].loaded_te, phase)
-    }
-
-    /// The herringbone table resampled at `n` equally spaced phases (for dynamics).
-    pub fn herringbone_table(&self, n: usize) -> (Vec<f64>, Vec<f64>) {
-        let ph: Vec<f64> = (0..n).map(|k| k as f64 / n as f64).collect();
-        let k = ph
-            .iter()
-            .map(|&p| self.herringbone_stiffness_at(p))
-            .collect();
-        (ph, k)
-    }
-}
-
-fn mesh_in_of(h: &HalfCycle, phase: &[f64]) -> MeshInState {
-    let col0 = h.pair_labels.iter().position(|&j| j == 0).unwrap_or(0);
-    let mut k_at = 0;
-    for (k, shares) in h.load_share.iter().enumerate() {
-        if shares[col0] > 0.0 {
-            k_at = k;
-            break;
-        }
-    }
-    let lsr = h.load_share[k_at][col0];
-    let dn = h.elastic_approach[k_at];
-    let f = h.normal_load;
-    let qs = if lsr > 0.0 { dn / (lsr * f) } else { f64::MAX };
-    let qr = if lsr < 1.0 {
-        dn / ((1.0 - lsr) * f)
-    } else {
-        f64::MAX
-    };
-    MeshInState {
-        phase: phase[k_at],
-        loaded_te: h.loaded_te[k_at],
-        elastic_approach: dn,
-        load_sharing_ratio: lsr,
-        compliance_single_pair: qs,
-        compliance_other_pairs: qr,
-        mesh_stiffness: h.stiffness[k_at],
-        unloaded_contact_ratio: h.unloaded_contact_ratio,
-        loaded_contact_ratio: h.loaded_contact_ratio,
-    }
-}
-
-/// Normal load of the whole herringbone pair for gear torque `t2`: F_n = T₂/(r_b2 cos β_b).
-pub fn normal_load(pair: &GearPair, t2: f64) -> f64 {
-    t2 / (pair.gear.base_radius * pair.base_helix_angle.cos())
-}
-
-/// TCA/LTCA over one mesh cycle of both halves; the herringbone table.
-pub fn mesh_cycle(pair: &GearPair, st: &StiffnessSettings) -> Result<MeshCycle> {
-    let mut ws = CycleWorkspace::default();
-    mesh_cycle_with(pair, st, &mut ws)
-}
-
-/// How many mesh cycles this process has computed (every [`mesh_cycle_with`] call):
-/// lets a test prove that a pipeline runs the LTCA once per case.
-pub fn cycle_invocations() -> usize {
-    CYCLE_INVOCATIONS.load(std::sync::atomic::Ordering::Relaxed)
-}
-
-static CYCLE_INVOCATIONS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
-
-/// [`mesh_cycle`] with caller-provided scratch memory.
-pub fn mesh_cycle_with(
-    pair: &GearPair,
-    st: &StiffnessSettings,
-    ws: &mut CycleWorkspace,
-) -> Result<MeshCycle> {
-    CYCLE_INVOCATIONS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    let t2 = st.load_torque.unwrap_or(pair.operating.load_torque);
-    if t2.is_nan() || t2 <= 0.0 {
-        return Err(Error::input(
-            "operating.load_torque_nm",
-            t2,
-            "must be > 0 for the loaded contact analysis",
-        ));
-    }
-    let load = 0.5 * normal_load(pair, t2);
-    let mut model = HalfModel::new(pair, st)?;
-    let mut cut = 30e-6;
-    let halves = loop {
-        let left = model.cycle(load, 0.0, &st.misalignment[0], st, ws)?;
-        let right = model.cycle(load, st.stagger, &st.misalignment[1], st, ws)?;
-        // Exactness of the truncated zone: a point with initial separation above the
-        // approach can never touch (all compliances are non-negative), so the
-        // cutoff must exceed the largest loaded TE.
-        let dmax = left
-            .loaded_te
-            .iter()
-            .chain(right.loaded_te.iter())
-            .cloned()
-            .fold(f64::NEG_INFINITY, f64::max);
-        let emin = left
-            .unloaded_te
-            .iter()
-            .chain(right.unloaded_te.iter())
-            .cloned()
-            .fold(f64::INFINITY, f64::min);
-        if !st.engagement_outside_path || model.cutoff_gap() + emin.min(0.0) > dmax || cut > 5e-3 {
-            break [left, right];
-        }
-        cut = 2.0 * dmax.max(cut);
-        model.set_cutoff(cut);
-    };
-    let n = st.positions;
-    let phase: Vec<f64> = (0..n).map(|k| k as f64 / n as f64).collect();
-    let herringbone_stiffness: Vec<f64> = (0..n)
-        .map(|k| halves[0].stiffness[k] + halves[1].stiffness[k])
-        .collect();
-    let herringbone_mean_stiffness = herringbone_stiffness.iter().sum::<f64>() / n as f64;
-    let mesh_in = [
-        mesh_in_of(&halves[0], &phase),
-        mesh_in_of(&halves[1], &phase),
-    ];
-    Ok(MeshCycle {
-        phase,
-        herringbone_stiffness,
-        herringbone_mean_stiffness,
-        mesh_period_pinion_angle: 2.0 * PI / pair.pinion.teeth as f64,
-        transverse_base_pitch: pair.transverse_base_pitch(),
-        normal_load_per_half: load,
-        load_torque: t2,
-        mesh_in,
-        slices: st.slices,
-        positions: n,
-        parts_mid: model.parts_mid,
-        body_ratio: model.body_ratio,
-        halves,
-    })
 }
