@@ -3,13 +3,13 @@
 //! benchmarked in herringbone-contact.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use herringbone_impact::{corner_contact, impact, ImpactInputs, ImpactPulse, MeshGeometry};
+use herringbone_impact::{corner_contact, impact, ImpactInputs, HalfSinePulse, CornerGeometry};
 use std::hint::black_box;
 
-fn paper_geometry() -> MeshGeometry {
+fn paper_geometry() -> CornerGeometry {
     let mt = 6.0e-3 / 24.43f64.to_radians().cos();
     let at = 20f64.to_radians();
-    MeshGeometry::new(
+    CornerGeometry::new(
         17.0 * mt / 2.0 * at.cos(),
         44.0 * mt / 2.0 * at.cos(),
         44.0 * mt / 2.0 + 6.0e-3,
@@ -38,7 +38,7 @@ fn bench(c: &mut Criterion) {
             .expect("valid inputs")
         })
     });
-    let p = ImpactPulse::new(5321.0, 2.24e-3, 1.765e-3).expect("valid pulse");
+    let p = HalfSinePulse::new(5321.0, 2.24e-3, 1.765e-3).expect("valid pulse");
     let mut out = vec![0.0; 256];
     c.bench_function("fill_table_256", |b| {
         b.iter(|| p.fill_table(black_box(&mut out)))

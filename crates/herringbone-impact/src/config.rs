@@ -26,7 +26,10 @@ struct View {
 }
 
 /// Which moments of inertia each helical half's impact sees.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize, schemars::JsonSchema,
+)]
+#[serde(rename_all = "snake_case")]
 pub enum InertiaShare {
     /// The gears' whole I₁, I₂ in each half's formula, as paper 000 writes it.
     Whole,
@@ -54,7 +57,10 @@ impl InertiaShare {
 }
 
 /// How q_s and q_r are read from the LTCA (see [`crate::sharing`]).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize, schemars::JsonSchema,
+)]
+#[serde(rename_all = "snake_case")]
 pub enum ComplianceDefinition {
     /// L_s and k_m averaged over the impact, self-consistent with t_c (default).
     ImpactMean,
@@ -74,7 +80,7 @@ impl ComplianceDefinition {
 }
 
 /// Validated `[impact]` options.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ImpactOptions {
     /// `inertia_share` (default whole).
     pub inertia_share: InertiaShare,

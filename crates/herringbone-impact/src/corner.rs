@@ -55,8 +55,8 @@ use herringbone_core::{check, Error, Result};
 use std::f64::consts::PI;
 
 /// The transverse-plane geometry the corner contact needs (SI units).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct MeshGeometry {
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct CornerGeometry {
     /// r_b1 of the driving pinion (m).
     pub base_radius_pinion: f64,
     /// r_b2 of the driven gear (m).
@@ -69,7 +69,7 @@ pub struct MeshGeometry {
     pub working_pressure_angle: f64,
 }
 
-impl MeshGeometry {
+impl CornerGeometry {
     /// Validated transverse geometry. Errors name the quantity, its value and the rule.
     pub fn new(
         base_radius_pinion: f64,
@@ -89,7 +89,7 @@ impl MeshGeometry {
                 format!("must exceed the gear's base radius {base_radius_gear} m"),
             ));
         }
-        let g = MeshGeometry {
+        let g = CornerGeometry {
             base_radius_pinion,
             base_radius_gear,
             tip_radius_gear,
@@ -188,7 +188,7 @@ impl MeshGeometry {
 }
 
 /// The corner contact at mesh-in for one loaded transmission error.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CornerContact {
     /// δ, the transverse deflection along the line of action made up by the impact (m).
     pub deflection: f64,
@@ -216,7 +216,7 @@ pub struct CornerContact {
 impl CornerContact {
     /// Impact velocity v_s along the common normal at D (m/s) for pinion speed ω₁
     /// (rad/s), with the gear at the nominal ratio ω₂ = ω₁ r_b1 / r_b2.
-    pub fn impact_velocity(&self, g: &MeshGeometry, pinion_speed: f64) -> f64 {
+    pub fn impact_velocity(&self, g: &CornerGeometry, pinion_speed: f64) -> f64 {
         let gear_speed = pinion_speed * g.base_radius_pinion / g.base_radius_gear;
         impact_velocity(
             pinion_speed,
@@ -227,7 +227,7 @@ impl CornerContact {
     }
 
     /// θ by paper 000's formula θ = arccos(r′_b2 / r_O2D) − ∠PO₂D − α_w.
-    pub fn theta_paper_formula(&self, g: &MeshGeometry) -> f64 {
+    pub fn theta_paper_formula(&self, g: &CornerGeometry) -> f64 {
         (self.instantaneous_base_radius_gear / self.radius_o2d)
             .clamp(-1.0, 1.0)
             .acos()
@@ -251,7 +251,7 @@ pub fn impact_velocity(
 ///
 /// δ = 0 gives D = B₂, θ = 0, r′_b2 = r_b2. Errors if δ is negative, not finite, or
 /// so large that the tip corner would have to meet the pinion inside its base circle.
-pub fn corner_contact(g: &MeshGeometry, deflection: f64) -> Result<CornerContact> {
+pub fn corner_contact(g: &CornerGeometry, deflection: f64) -> Result<CornerContact> {
     let delta = check("mesh_in_deflection", deflection).non_negative()?;
     let rb1 = g.base_radius_pinion;
     let alpha = g.working_pressure_angle;
@@ -346,10 +346,10 @@ mod tests {
     use super::*;
 
     /// Paper 000's 17/44 pair: m_n 6 mm, α_t 20°, β 24.43°, standard centre distance.
-    pub(crate) fn paper_geometry() -> MeshGeometry {
+    pub(crate) fn paper_geometry() -> CornerGeometry {
         let mt = 6.0e-3 / 24.43f64.to_radians().cos();
         let at = 20f64.to_radians();
-        MeshGeometry::new(
+        CornerGeometry::new(
             17.0 * mt / 2.0 * at.cos(),
             44.0 * mt / 2.0 * at.cos(),
             44.0 * mt / 2.0 + 6.0e-3,
@@ -456,6 +456,6 @@ mod tests {
         assert!(corner_contact(&g, f64::NAN).is_err());
         // Deflection of the order of the whole approach path cannot be made up at a corner.
         assert!(corner_contact(&g, 0.05).is_err());
-        assert!(MeshGeometry::new(0.05, 0.13, 0.12, 0.2, 0.3).is_err());
+        assert!(CornerGeometry::new(0.05, 0.13, 0.12, 0.2, 0.3).is_err());
     }
 }

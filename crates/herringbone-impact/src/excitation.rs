@@ -19,8 +19,8 @@
 use herringbone_core::{check, Result};
 
 /// A half-sine impact pulse repeated every mesh period.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ImpactPulse {
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct HalfSinePulse {
     /// Peak force F_s (N).
     pub peak_force: f64,
     /// Contact time t_c (s).
@@ -29,10 +29,10 @@ pub struct ImpactPulse {
     pub mesh_period: f64,
 }
 
-impl ImpactPulse {
+impl HalfSinePulse {
     /// Validated pulse.
     pub fn new(peak_force: f64, duration: f64, mesh_period: f64) -> Result<Self> {
-        Ok(ImpactPulse {
+        Ok(HalfSinePulse {
             peak_force: check("impact_force", peak_force).non_negative()?,
             duration: check("contact_time", duration).positive()?,
             mesh_period: check("mesh_period", mesh_period).positive()?,
@@ -81,7 +81,7 @@ pub fn impact_force_table(
     n: usize,
 ) -> Result<Vec<f64>> {
     check("impact.table_points", n as f64).integer_in(2, 1_000_000)?;
-    Ok(ImpactPulse::new(peak_force, contact_time, mesh_period)?.table(n))
+    Ok(HalfSinePulse::new(peak_force, contact_time, mesh_period)?.table(n))
 }
 
 #[cfg(test)]
@@ -90,7 +90,7 @@ mod tests {
 
     #[test]
     fn half_sine_peak_and_zero_outside_contact() {
-        let p = ImpactPulse::new(1000.0, 0.25e-3, 1.0e-3).unwrap();
+        let p = HalfSinePulse::new(1000.0, 0.25e-3, 1.0e-3).unwrap();
         let t = p.table(400);
         // Peak at t_c/2 = sample 50, exactly sin(π/2).
         assert!((t[50] - 1000.0).abs() < 1e-9);
@@ -101,7 +101,7 @@ mod tests {
 
     #[test]
     fn table_mean_matches_impulse() {
-        let p = ImpactPulse::new(500.0, 0.3e-3, 1.7e-3).unwrap();
+        let p = HalfSinePulse::new(500.0, 0.3e-3, 1.7e-3).unwrap();
         let n = 20_000;
         let t = p.table(n);
         let mean = t.iter().sum::<f64>() / n as f64;
@@ -116,7 +116,7 @@ mod tests {
 
     #[test]
     fn overlapping_pulses_superpose_periodically() {
-        let p = ImpactPulse::new(1.0, 2.5e-3, 1.0e-3).unwrap();
+        let p = HalfSinePulse::new(1.0, 2.5e-3, 1.0e-3).unwrap();
         let t = 0.4e-3;
         let want = (std::f64::consts::PI * 0.4 / 2.5).sin()
             + (std::f64::consts::PI * 1.4 / 2.5).sin()

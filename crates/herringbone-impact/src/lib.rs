@@ -14,8 +14,12 @@
 //! self-consistent with the contact time.
 //!
 //! [`model`] wires them to a [`herringbone_geometry::GearPair`] and the LTCA's mesh-in
-//! state for each helical half; [`study`] is paper 000's contact-ratio study; [`config`]
-//! reads the `[impact]` section.
+//! condition for each helical half ([`ltca`]); [`study`] is paper 000's contact-ratio
+//! study; [`outcome`] the result of the `impact` analysis ([`ImpactOutcome`]);
+//! [`config`] reads the `[impact]` section.
+//!
+//! The typed entry point is [`analyse_cycle`]`(&GearPair, Option<&MeshCycle>,
+//! &StiffnessSettings, &ImpactOptions)`: no stage here reads case text.
 
 pub mod config;
 pub mod corner;
@@ -23,30 +27,25 @@ pub mod excitation;
 pub mod ltca;
 pub mod mechanics;
 pub mod model;
+pub mod outcome;
 pub mod sharing;
 pub mod study;
 
-pub use config::{options_from_case, ComplianceDefinition, ImpactOptions, InertiaShare};
-pub use corner::{corner_contact, impact_velocity, CornerContact, MeshGeometry};
-pub use excitation::{impact_force_table, ImpactPulse};
-pub use ltca::{mesh_in_states, mesh_in_states_from, needs_cycle};
+pub use config::{options_from_case, options_from_doc, ComplianceDefinition, ImpactOptions, InertiaShare};
+pub use corner::{corner_contact, impact_velocity, CornerContact, CornerGeometry};
+pub use excitation::{impact_force_table, HalfSinePulse};
+pub use ltca::{mesh_in_conditions, needs_cycle};
 pub use mechanics::{equivalent_mass, impact, ImpactInputs, ImpactResult};
-pub use model::{analyse, mesh_geometry, HalfImpact, ImpactAnalysis, MeshInState};
+pub use model::{analyse, corner_geometry, HalfImpact, ImpactAnalysis, MeshInCondition};
 pub use sharing::{EnteringPair, ImpactWindow};
-pub use study::{
-    contact_ratio_study, modified_spec, StudyRow, PAPER000_COEFFICIENTS, PAPER000_TABLE2,
+pub use outcome::{
+    paper000_row, Half, HalfImpactSummary, HalvesSummary, ImpactForceTable, ImpactOutcome,
+    ImpactSummary, StudyRowSummary,
 };
-
-/// The impact of a case: geometry, `[impact]` options, the LTCA's mesh-in state of each
-/// half (or the case's overrides), corner contact and energy balance. The dynamics take
-/// `from_case(..)?.force_tables(n)` (F_s1, F_s2 over one mesh period, phase 0 at
-/// mesh-in) or each half's `result.force` and `width_fraction()` as a half-sine.
-pub fn from_case(text: &str, file: &str) -> herringbone_core::Result<ImpactAnalysis> {
-    let pair = herringbone_geometry::from_case(text, file)?;
-    let opts = options_from_case(text, file)?;
-    let states = mesh_in_states(&pair, text, file, &opts)?;
-    analyse(&pair, states, &opts)
-}
+pub use study::{
+    contact_ratio_study, contact_ratio_study_with, modified_spec, StudyRow, PAPER000_COEFFICIENTS,
+    PAPER000_TABLE2,
+};
 
 /// The impact of a pair from the LTCA's mesh `cycle` (computed with `stiffness`),
 /// without reading any text: the typed entry point of this stage. `cycle` may be
@@ -58,7 +57,7 @@ pub fn analyse_cycle(
     stiffness: &herringbone_contact::StiffnessSettings,
     opts: &ImpactOptions,
 ) -> herringbone_core::Result<ImpactAnalysis> {
-    let states = mesh_in_states_from(pair, cycle, stiffness.stagger, opts)?;
+    let states = mesh_in_conditions(pair, cycle, stiffness.stagger, opts)?;
     analyse(pair, states, opts)
 }
 

@@ -4,7 +4,7 @@
 use crate::config::{ComplianceDefinition, ImpactOptions};
 use crate::corner::corner_contact;
 use crate::mechanics::equivalent_mass;
-use crate::model::{apply_overrides, mesh_geometry, MeshInState};
+use crate::model::{apply_overrides, corner_geometry, MeshInCondition};
 use crate::sharing::EnteringPair;
 use herringbone_core::{check, Error, Result};
 use herringbone_geometry::GearPair;
@@ -17,32 +17,15 @@ pub fn needs_cycle(opts: &ImpactOptions) -> bool {
         && opts.compliance_other_pairs.is_some())
 }
 
-/// The mesh-in states of the left and right half for `pair`; `text`/`file` is the
-/// case (its `[stiffness]` section configures the LTCA). Runs the LTCA; a caller
-/// that has the cycle uses [`mesh_in_states_from`].
-pub fn mesh_in_states(
-    pair: &GearPair,
-    text: &str,
-    file: &str,
-    opts: &ImpactOptions,
-) -> Result<[MeshInState; 2]> {
-    if !needs_cycle(opts) {
-        return mesh_in_states_from(pair, None, 0.0, opts);
-    }
-    let st = herringbone_contact::StiffnessSettings::from_case(text, file)?;
-    let cycle = herringbone_contact::mesh_cycle(pair, &st)?;
-    mesh_in_states_from(pair, Some(&cycle), st.stagger, opts)
-}
-
 /// The mesh-in states of both halves from the LTCA's `cycle` (computed with
 /// `[stiffness]` stagger `stagger`), with the `[impact]` overrides applied. `cycle`
 /// may be `None` only when [`needs_cycle`] is false.
-pub fn mesh_in_states_from(
+pub fn mesh_in_conditions(
     pair: &GearPair,
     cycle: Option<&herringbone_contact::MeshCycle>,
     stagger: f64,
     opts: &ImpactOptions,
-) -> Result<[MeshInState; 2]> {
+) -> Result<[MeshInCondition; 2]> {
     if !needs_cycle(opts) {
         let s = apply_overrides(None, opts)?;
         return Ok([s, s]);
@@ -54,7 +37,7 @@ pub fn mesh_in_states_from(
             "the impact needs the LTCA's mesh cycle unless impact.mesh_in_deflection_um and both compliances are given",
         )
     })?;
-    let base = ltca_states(pair, cycle, stagger, opts)?;
+    let base = ltca_conditions(pair, cycle, stagger, opts)?;
     Ok([
         apply_overrides(Some(base[0]), opts)?,
         apply_overrides(Some(base[1]), opts)?,
@@ -67,26 +50,32 @@ pub fn mesh_in_states_from(
 /// load), or `impact.mesh_in_deflection_um`. q_s = 1/(L_s k_m), q_r = 1/((1 − L_s) k_m)
 /// with L_s, k_m per `opts.compliance_definition`: averaged over the self-consistent
 /// impact window ([`crate::sharing`], default) or at that first loaded position.
-pub fn ltca_states(
+pub fn ltca_conditions(
     pair: &GearPair,
     cycle: &herringbone_contact::MeshCycle,
     stagger: f64,
     opts: &ImpactOptions,
-) -> Result<[MeshInState; 2]> {
+) -> Result<[MeshInCondition; 2]> {
     let stagger = [0.0, stagger];
     let mut out = [None, None];
     for (h, slot) in out.iter_mut().enumerate() {
         let m = &cycle.mesh_in[h];
         if !(m.load_sharing_ratio > 0.0 && m.load_sharing_ratio < 1.0) {
-            return Err(Error::solver(
-                m.phase,
-                &[m.load_sharing_ratio],
-                "LTCA: the entering pair carries no load (or all of it) at mesh-in; \
-                 the corner-contact impact model needs pairs already in contact",
+            return Err(Error::input(
+                "stiffness",
+                format!(
+                    "LTCA {} half: load share {} of the entering pair at mesh-in (phase {:.4})",
+                    ["left", "right"][h],
+                    m.load_sharing_ratio,
+                    m.phase
+                ),
+                "the corner-contact impact model needs the entering pair to share the load \
+                 with pairs already in contact (0 < share < 1): change the pair or [stiffness] \
+                 (tip relief, load), or give impact.mesh_in_deflection_um and both compliances",
             ));
         }
         let delta = m.loaded_te.max(0.0);
-        let mut state = MeshInState {
+        let mut state = MeshInCondition {
             normal_deflection: delta,
             compliance_impacting_pair: m.compliance_single_pair,
             compliance_other_pairs: m.compliance_other_pairs,
@@ -122,7 +111,7 @@ pub fn contact_time_fraction(
     opts: &ImpactOptions,
     normal_deflection: f64,
 ) -> Result<impl Fn(f64, f64) -> Result<f64>> {
-    let g = mesh_geometry(pair)?;
+    let g = corner_geometry(pair)?;
     let c = corner_contact(&g, normal_deflection / pair.base_helix_angle.cos()).map_err(
         |e| match e {
             Error::Input { value, allowed, .. } => {

@@ -40,7 +40,7 @@
 use herringbone_core::{check, Result};
 
 /// Plain inputs of the impact force (SI).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ImpactInputs {
     /// I₁ of the pinion (kg m²).
     pub inertia_pinion: f64,
@@ -61,7 +61,7 @@ pub struct ImpactInputs {
 }
 
 /// Result of the energy balance for one helical half.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ImpactResult {
     /// m_eq (kg).
     pub equivalent_mass: f64,

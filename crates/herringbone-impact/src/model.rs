@@ -20,15 +20,15 @@
 //! literally, which does not converge with the LTCA's resolution).
 
 use crate::config::ImpactOptions;
-use crate::corner::{corner_contact, CornerContact, MeshGeometry};
-use crate::excitation::ImpactPulse;
+use crate::corner::{corner_contact, CornerContact, CornerGeometry};
+use crate::excitation::HalfSinePulse;
 use crate::mechanics::{impact, ImpactInputs, ImpactResult};
 use herringbone_core::{check, Error, Result};
 use herringbone_geometry::GearPair;
 
 /// The LTCA's state at the theoretical mesh-in position, for one helical half.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct MeshInState {
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct MeshInCondition {
     /// δ_n, loaded transmission error (normal) at the theoretical mesh-in (m).
     pub normal_deflection: f64,
     /// q_s (m/N).
@@ -46,7 +46,7 @@ pub struct MeshInState {
     pub impact_window: Option<crate::sharing::ImpactWindow>,
 }
 
-impl MeshInState {
+impl MeshInCondition {
     /// The state from the LTCA's mesh stiffness k_m and load share L_s of the incoming
     /// pair at one position (see the module docs).
     pub fn from_stiffness_and_share(
@@ -57,7 +57,7 @@ impl MeshInState {
         let d = check("mesh_in_deflection", normal_deflection).non_negative()?;
         let k = check("mesh_stiffness", mesh_stiffness).positive()?;
         let l = check("load_share_impacting_pair", load_share_impacting_pair).in_open(0.0, 1.0)?;
-        Ok(MeshInState {
+        Ok(MeshInCondition {
             normal_deflection: d,
             compliance_impacting_pair: 1.0 / (l * k),
             compliance_other_pairs: 1.0 / ((1.0 - l) * k),
@@ -82,8 +82,8 @@ impl MeshInState {
         if n == 0 || lte_normal.len() != n || mesh_stiffness.len() != n || entering_share.len() != n
         {
             return Err(Error::input(
-                "ltca tables",
-                n,
+                "phase",
+                format!("{n} samples"),
                 "phase, LTE, stiffness and load-share tables must be non-empty and equally long",
             ));
         }
@@ -99,9 +99,9 @@ impl MeshInState {
             .find(|&i| entering_share[i] > 1e-9 && entering_share[i] < 1.0)
             .ok_or_else(|| {
                 Error::input(
-                    "ltca load share",
-                    "0",
-                    "the incoming pair never carries load over the mesh cycle",
+                    "entering_share",
+                    "0 at every phase",
+                    "the incoming pair must carry load somewhere over the mesh cycle",
                 )
             })?;
         Self::from_stiffness_and_share(delta, mesh_stiffness[first], entering_share[first])
@@ -109,8 +109,8 @@ impl MeshInState {
 }
 
 /// The transverse geometry of the corner contact from a validated pair.
-pub fn mesh_geometry(pair: &GearPair) -> Result<MeshGeometry> {
-    MeshGeometry::new(
+pub fn corner_geometry(pair: &GearPair) -> Result<CornerGeometry> {
+    CornerGeometry::new(
         pair.pinion.base_radius,
         pair.gear.base_radius,
         pair.gear.tip_radius,
@@ -120,10 +120,10 @@ pub fn mesh_geometry(pair: &GearPair) -> Result<MeshGeometry> {
 }
 
 /// The impact of one helical half.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct HalfImpact {
     /// The mesh-in state it was computed from.
-    pub state: MeshInState,
+    pub state: MeshInCondition,
     /// δ_t = δ_n / cos β_b (m).
     pub transverse_deflection: f64,
     /// The corner contact D.
@@ -133,9 +133,9 @@ pub struct HalfImpact {
     /// Forces, energies, contact times.
     pub result: ImpactResult,
     /// The cushioned force as a periodic half-sine pulse.
-    pub pulse: ImpactPulse,
+    pub pulse: HalfSinePulse,
     /// The literature model's pulse.
-    pub pulse_literature: ImpactPulse,
+    pub pulse_literature: HalfSinePulse,
 }
 
 impl HalfImpact {
@@ -151,10 +151,10 @@ impl HalfImpact {
 }
 
 /// The impact of a herringbone pair.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ImpactAnalysis {
     /// Transverse geometry of the mesh-in.
-    pub geometry: MeshGeometry,
+    pub geometry: CornerGeometry,
     /// Left (0) and right (1) half.
     pub halves: [HalfImpact; 2],
     /// ε_α of one half.
@@ -189,10 +189,10 @@ impl ImpactAnalysis {
 /// The impact of each half from the pair and the halves' mesh-in states.
 pub fn analyse(
     pair: &GearPair,
-    states: [MeshInState; 2],
+    states: [MeshInCondition; 2],
     opts: &ImpactOptions,
 ) -> Result<ImpactAnalysis> {
-    let g = mesh_geometry(pair)?;
+    let g = corner_geometry(pair)?;
     let cos_bb = pair.base_helix_angle.cos();
     let f_m = pair.mesh_frequency_hz();
     let mesh_period = 1.0 / check("operating.pinion_speed_rpm", f_m).positive()?;
@@ -224,8 +224,8 @@ pub fn analyse(
             corner,
             impact_velocity: v.max(0.0),
             result,
-            pulse: ImpactPulse::new(result.force, result.contact_time, mesh_period)?,
-            pulse_literature: ImpactPulse::new(
+            pulse: HalfSinePulse::new(result.force, result.contact_time, mesh_period)?,
+            pulse_literature: HalfSinePulse::new(
                 result.force_literature,
                 result.contact_time_literature,
                 mesh_period,
@@ -244,7 +244,7 @@ pub fn analyse(
 }
 
 /// Apply the `[impact]` overrides of `opts` to a state (or build it from them alone).
-pub fn apply_overrides(base: Option<MeshInState>, opts: &ImpactOptions) -> Result<MeshInState> {
+pub fn apply_overrides(base: Option<MeshInCondition>, opts: &ImpactOptions) -> Result<MeshInCondition> {
     let need = |key: &str| {
         Error::input(
             format!("impact.{key}"),
@@ -266,7 +266,7 @@ pub fn apply_overrides(base: Option<MeshInState>, opts: &ImpactOptions) -> Resul
         .ok_or_else(|| need("compliance_other_pairs_m_per_n"))?;
     let from_ltca =
         opts.compliance_impacting_pair.is_none() && opts.compliance_other_pairs.is_none();
-    Ok(MeshInState {
+    Ok(MeshInCondition {
         normal_deflection: d,
         compliance_impacting_pair: qs,
         compliance_other_pairs: qr,
@@ -295,12 +295,12 @@ mod tests {
 
     #[test]
     fn compliances_from_share_add_up_to_mesh_stiffness() {
-        let s = MeshInState::from_stiffness_and_share(2e-6, 1.2e9, 0.08).unwrap();
+        let s = MeshInCondition::from_stiffness_and_share(2e-6, 1.2e9, 0.08).unwrap();
         let k = 1.0 / s.compliance_impacting_pair + 1.0 / s.compliance_other_pairs;
         assert!((k - 1.2e9).abs() < 1e-6 * 1.2e9 * 1e-6);
         assert!(s.compliance_impacting_pair > s.compliance_other_pairs);
-        assert!(MeshInState::from_stiffness_and_share(2e-6, 1.2e9, 0.0).is_err());
-        assert!(MeshInState::from_stiffness_and_share(2e-6, 1.2e9, 1.0).is_err());
+        assert!(MeshInCondition::from_stiffness_and_share(2e-6, 1.2e9, 0.0).is_err());
+        assert!(MeshInCondition::from_stiffness_and_share(2e-6, 1.2e9, 1.0).is_err());
     }
 
     #[test]
@@ -309,12 +309,12 @@ mod tests {
         let lte = [3e-6, 2e-6, 2.5e-6, 2.2e-6];
         let k = [1.0e9, 1.1e9, 1.2e9, 1.3e9];
         let share = [0.3, 0.0, 0.1, 0.5];
-        let s = MeshInState::from_tables(&phase, &lte, &k, &share).unwrap();
+        let s = MeshInCondition::from_tables(&phase, &lte, &k, &share).unwrap();
         assert_eq!(s.normal_deflection, 2e-6);
         assert_eq!(s.load_share_impacting_pair, Some(0.1));
         assert_eq!(s.mesh_stiffness, Some(1.2e9));
-        assert!(MeshInState::from_tables(&phase, &lte, &k, &[0.0; 4]).is_err());
-        assert!(MeshInState::from_tables(&phase, &lte[..3], &k, &share).is_err());
+        assert!(MeshInCondition::from_tables(&phase, &lte, &k, &[0.0; 4]).is_err());
+        assert!(MeshInCondition::from_tables(&phase, &lte[..3], &k, &share).is_err());
     }
 
     #[test]
@@ -327,7 +327,7 @@ mod tests {
         assert!(e
             .to_string()
             .contains("impact.compliance_impacting_pair_m_per_n"));
-        let base = MeshInState::from_stiffness_and_share(2e-6, 1e9, 0.1).unwrap();
+        let base = MeshInCondition::from_stiffness_and_share(2e-6, 1e9, 0.1).unwrap();
         let s = apply_overrides(Some(base), &o).unwrap();
         assert_eq!(s.normal_deflection, 1e-6);
         assert_eq!(s.compliance_other_pairs, base.compliance_other_pairs);

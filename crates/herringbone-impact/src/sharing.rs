@@ -40,7 +40,7 @@ use herringbone_core::{Error, Result};
 
 /// The load share of one pair and the half's mesh stiffness against the pair's own
 /// phase ψ (fraction of the transverse base pitch, 0 at its theoretical mesh-in).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct EnteringPair {
     /// ψ, strictly increasing.
     pub phase: Vec<f64>,
@@ -51,7 +51,7 @@ pub struct EnteringPair {
 }
 
 /// The self-consistent impact window and the means over it.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ImpactWindow {
     /// ψ₀, start of the impact.
     pub start: f64,
@@ -73,8 +73,8 @@ impl EnteringPair {
         let n = phase.len();
         if n < 2 || share.len() != n || mesh_stiffness.len() != n {
             return Err(Error::input(
-                "ltca tables",
-                n,
+                "phase",
+                format!("{n} samples"),
                 "phase, load-share and stiffness tables must be equally long, ≥ 2 samples",
             ));
         }
@@ -124,9 +124,11 @@ impl EnteringPair {
             .position(|(&p, &s)| p >= -1e-12 && s > 1e-9)
             .ok_or_else(|| {
                 Error::input(
-                    "ltca load share",
-                    "0",
-                    "the incoming pair never carries load over the mesh cycle",
+                    "stiffness",
+                    "<LTCA: entering pair never loaded>",
+                    "the corner-contact impact model needs the entering pair to carry load over \
+                     the mesh cycle: change the pair or [stiffness], or give \
+                     impact.mesh_in_deflection_um and both compliances",
                 )
             })?;
         let before = if i > 0 && self.share[i - 1] <= 1e-9 {
@@ -190,11 +192,12 @@ impl EnteringPair {
         let mut eval = |w: f64| -> Result<(f64, f64, f64)> {
             let (l, k) = self.window_means(a, w);
             if !(l > 0.0 && l < 1.0 && k > 0.0) {
-                return Err(Error::solver(
-                    w,
-                    &[l, k],
-                    "LTCA: the entering pair's mean load share over the impact is not in \
-                     (0, 1); the corner-contact impact model needs pairs already in contact",
+                return Err(Error::input(
+                    "stiffness",
+                    format!("<LTCA: mean load share {l} over an impact window {w} T_m wide>"),
+                    "the corner-contact impact model needs the entering pair's mean load share \
+                     over the impact in (0, 1), with pairs already in contact: change the pair or \
+                     [stiffness], or give impact.mesh_in_deflection_um and both compliances",
                 ));
             }
             let t = width_of(1.0 / (l * k), 1.0 / ((1.0 - l) * k))?.min(1.0);
@@ -225,10 +228,14 @@ impl EnteringPair {
             }
             (w, t, l, k) = (w_new, t_new, l_new, k_new);
         }
-        Err(Error::solver(
-            w,
-            &[t, l, k],
-            "impact window: fixed-point iteration of t_c / T_m did not converge",
+        Err(Error::input(
+            "impact.compliance_definition",
+            "\"impact_mean\"",
+            format!(
+                "the impact window's fixed-point iteration of t_c / T_m did not converge in \
+                 {MAX_ITER} steps (w = {w}, t_c / T_m = {t}, mean share {l}, mean stiffness {k} N/m); \
+                 \"first_loaded\" reads q_s, q_r without it"
+            ),
         ))
     }
 }

@@ -13,7 +13,9 @@
 //! the change acts through the contact ratio, the LTCA's deflection and compliances.
 
 use crate::config::ImpactOptions;
-use crate::model::{analyse, ImpactAnalysis, MeshInState};
+use crate::ltca::{mesh_in_conditions, needs_cycle};
+use crate::model::{analyse, ImpactAnalysis, MeshInCondition};
+use herringbone_contact::StiffnessSettings;
 use herringbone_core::{Error, Result};
 use herringbone_geometry::{GearPair, PairSpec};
 
@@ -31,7 +33,7 @@ pub const PAPER000_TABLE2: [(f64, f64, f64, f64); 5] = [
 pub const PAPER000_COEFFICIENTS: [f64; 5] = [0.25, 0.12, 0.0, -0.13, -0.22];
 
 /// One row of the study.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StudyRow {
     /// The tooth-height modification coefficient c.
     pub coefficient: f64,
@@ -54,16 +56,35 @@ pub fn modified_spec(base: &PairSpec, c: f64) -> PairSpec {
     s
 }
 
-/// Run the study: for each coefficient, the modified pair, its mesh-in states (from
-/// `states_for`, normally the LTCA) and its impact.
-pub fn contact_ratio_study<F>(
+/// Run the study: for each coefficient, the modified pair, the LTCA of its mesh cycle
+/// with `stiffness` (unless `[impact]` gives the whole mesh-in state), its mesh-in
+/// conditions and its impact.
+pub fn contact_ratio_study(
+    base: &PairSpec,
+    coefficients: &[f64],
+    stiffness: &StiffnessSettings,
+    opts: &ImpactOptions,
+) -> Result<Vec<StudyRow>> {
+    contact_ratio_study_with(base, coefficients, opts, |pair| {
+        let cycle = if needs_cycle(opts) {
+            Some(herringbone_contact::mesh_cycle(pair, stiffness)?)
+        } else {
+            None
+        };
+        mesh_in_conditions(pair, cycle.as_ref(), stiffness.stagger, opts)
+    })
+}
+
+/// [`contact_ratio_study`] with the mesh-in conditions of each modified pair from
+/// `states_for` (e.g. given ones, for tests).
+pub fn contact_ratio_study_with<F>(
     base: &PairSpec,
     coefficients: &[f64],
     opts: &ImpactOptions,
     mut states_for: F,
 ) -> Result<Vec<StudyRow>>
 where
-    F: FnMut(&GearPair) -> Result<[MeshInState; 2]>,
+    F: FnMut(&GearPair) -> Result<[MeshInCondition; 2]>,
 {
     let mut rows = Vec::with_capacity(coefficients.len());
     for &c in coefficients {

@@ -1,12 +1,12 @@
 //! Properties of the corner contact over random standard pairs and deflections.
 
-use herringbone_impact::{corner_contact, MeshGeometry};
+use herringbone_impact::{corner_contact, CornerGeometry};
 use proptest::prelude::*;
 
-fn geometry(z1: f64, z2: f64, m: f64, alpha_deg: f64, ha: f64) -> Option<MeshGeometry> {
+fn geometry(z1: f64, z2: f64, m: f64, alpha_deg: f64, ha: f64) -> Option<CornerGeometry> {
     let a = alpha_deg.to_radians();
     let (r1, r2) = (z1 * m / 2.0, z2 * m / 2.0);
-    MeshGeometry::new(r1 * a.cos(), r2 * a.cos(), r2 + ha * m, r1 + r2, a).ok()
+    CornerGeometry::new(r1 * a.cos(), r2 * a.cos(), r2 + ha * m, r1 + r2, a).ok()
 }
 
 proptest! {

@@ -10,7 +10,12 @@ fn run(positions: usize, slices: usize, definition: &str) -> ImpactAnalysis {
         "{CASE}\n[stiffness]\npositions = {positions}\nslices = {slices}\n\
          [impact]\ncompliance_definition = \"{definition}\"\n"
     );
-    from_case(&text, "paper000").unwrap()
+    let doc = herringbone_core::Doc::parse(&text, "paper000").unwrap();
+    let pair = herringbone_geometry::from_doc(&doc).unwrap();
+    let st = herringbone_contact::StiffnessSettings::from_doc(&doc).unwrap();
+    let opts = options_from_doc(&doc).unwrap();
+    let cycle = herringbone_contact::mesh_cycle(&pair, &st).unwrap();
+    analyse_cycle(&pair, Some(&cycle), &st, &opts).unwrap()
 }
 
 fn force(a: &ImpactAnalysis) -> f64 {

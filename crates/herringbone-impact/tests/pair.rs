@@ -9,10 +9,10 @@ fn pair() -> herringbone_geometry::GearPair {
     herringbone_geometry::from_case(CASE, "paper000").unwrap()
 }
 
-fn state(d: f64) -> MeshInState {
+fn state(d: f64) -> MeshInCondition {
     // 1.5e9 N/m per half and an incoming pair carrying 5 %: magnitudes of the order
     // an LTCA gives for this pair; the checks below do not depend on them.
-    MeshInState::from_stiffness_and_share(d, 1.5e9, 0.05).unwrap()
+    MeshInCondition::from_stiffness_and_share(d, 1.5e9, 0.05).unwrap()
 }
 
 #[test]
@@ -80,7 +80,7 @@ fn half_inertia_share_divides_force_by_sqrt2() {
 #[test]
 fn study_keeps_the_clearance_and_lowers_contact_ratio_with_positive_coefficient() {
     let spec = herringbone_geometry::spec_from_case(CASE, "paper000").unwrap();
-    let rows = contact_ratio_study(
+    let rows = contact_ratio_study_with(
         &spec,
         &PAPER000_COEFFICIENTS,
         &ImpactOptions::default(),
@@ -108,7 +108,7 @@ fn corner_gap_agrees_with_the_ltca_independent_implementation() {
     let model =
         herringbone_contact::HalfModel::new(&p, &herringbone_contact::StiffnessSettings::default())
             .unwrap();
-    let g = mesh_geometry(&p).unwrap();
+    let g = corner_geometry(&p).unwrap();
     let cb = p.base_helix_angle.cos();
     for dn in [0.5e-6, 2e-6, 10e-6] {
         let c = corner_contact(&g, dn / cb).unwrap();
@@ -117,4 +117,31 @@ fn corner_gap_agrees_with_the_ltca_independent_implementation() {
         // (angles of ~1 rad differenced to ~1e-5 rad lose ~5 digits of 16).
         assert!((gap - dn).abs() < 1e-6 * dn + 1e-15, "gap {gap} vs {dn}");
     }
+}
+
+#[test]
+fn outcome_round_trips_through_json_with_its_study() {
+    let p = pair();
+    let o = ImpactOptions {
+        table_points: 64,
+        ..ImpactOptions::default()
+    };
+    let a = analyse(&p, [state(2e-6), state(3e-6)], &o).unwrap();
+    let rows = contact_ratio_study_with(&p.spec, &PAPER000_COEFFICIENTS, &o, |_| {
+        Ok([state(2e-6); 2])
+    })
+    .unwrap();
+    let out = ImpactOutcome::from_parts(a, Some(rows));
+    let s = serde_json::to_string(&out).unwrap();
+    let back: ImpactOutcome = serde_json::from_str(&s).unwrap();
+    assert_eq!(back, out);
+    let v = serde_json::to_value(&out.summary).unwrap();
+    // The right half (larger δ) governs; the study has paper 000's five rows.
+    assert_eq!(v["governing_half"], "right");
+    assert_eq!(v["inertia_share"], "whole");
+    assert_eq!(v["compliance_definition"], "impact_mean");
+    assert_eq!(v["study"].as_array().unwrap().len(), 5);
+    assert_eq!(v["study"][0]["paper000_impact_force_n"], 8896.0);
+    assert_eq!(out.force_table.phase.len(), 64);
+    assert_eq!(out.force_table.right, out.analysis.halves[1].force_table(64));
 }
