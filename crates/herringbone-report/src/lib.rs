@@ -1,9 +1,15 @@
 //! Output: atomic file writes, CSV tables, JSON summaries and SVG plots.
 //!
+//! One module per outcome renders its text, CSV and SVG ([`geometry`],
+//! [`stiffness`], [`impact`], …).
+//!
 //! Every file is written to a temporary name in the same directory and renamed
 //! into place, so an interrupted run never leaves a half-written file.
 
+pub mod geometry;
+pub mod impact;
 pub mod plot;
+pub mod stiffness;
 
 use herringbone_core::{Error, Result};
 use std::io::Write;

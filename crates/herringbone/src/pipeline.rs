@@ -82,7 +82,8 @@ fn external(
         return Ok((ext, notes));
     }
     if dc.stiffness == StiffnessSource::Ltca {
-        let (_, st, cycle) = herringbone_contact::run_case(&case.text, &case.file)?;
+        let st = herringbone_contact::StiffnessSettings::from_case(&case.text, &case.file)?;
+        let cycle = herringbone_contact::mesh_cycle(pair.ok_or_else(no_pair)?, &st)?;
         let n = match dc.mesh.table_samples {
             Some(v) => {
                 herringbone_core::check("mesh.table_samples", v).integer_in(8, 65536)? as usize
@@ -111,7 +112,15 @@ fn external(
         ext.stagger = Some(stagger);
     }
     if dc.impact_from_stage {
-        let ia = herringbone_impact::from_case(&case.text, &case.file)?;
+        let g = pair.ok_or_else(no_pair)?;
+        let st = herringbone_contact::StiffnessSettings::from_case(&case.text, &case.file)?;
+        let opts = herringbone_impact::options_from_case(&case.text, &case.file)?;
+        let cycle = if herringbone_impact::needs_cycle(&opts) {
+            Some(herringbone_contact::mesh_cycle(g, &st)?)
+        } else {
+            None
+        };
+        let ia = herringbone_impact::analyse_cycle(g, cycle.as_ref(), &st, &opts)?;
         let pulses: Vec<_> = ia.halves.iter().map(pulse_of).collect();
         for (name, h) in ["left", "right"].iter().zip(ia.halves.iter()) {
             notes.push(format!(
@@ -146,6 +155,10 @@ fn external(
         }
     }
     Ok((ext, notes))
+}
+
+fn no_pair() -> herringbone_core::Error {
+    herringbone_core::Error::input("pair", "<missing>", "the case needs a [pair] section")
 }
 
 /// One half's impact pulse for the dynamics.
@@ -602,7 +615,8 @@ mod tests {
         let p = dc.params12(Some(&pair), &ext).unwrap();
         assert_eq!(p.stagger, 0.25);
         // Common-phase view of the right half = the LTCA's right column.
-        let (_, _, cycle) = herringbone_contact::run_case(&c.text, &c.file).unwrap();
+        let st = herringbone_contact::StiffnessSettings::from_case(&c.text, &c.file).unwrap();
+        let cycle = herringbone_contact::mesh_cycle(&pair, &st).unwrap();
         let common = right_on_common_phase(&p);
         let n = common.len();
         for k in 0..32 {
