@@ -49,6 +49,29 @@ impl Output {
     }
 }
 
+/// Run `analysis` on `inputs`, print the warnings on stderr, write the files into
+/// `out` if given, and return what to print. (The one tail of every case command.)
+pub fn finish(
+    inputs: &herringbone::Inputs,
+    analysis: &herringbone::Analysis,
+    out: Option<&std::path::Path>,
+) -> Result<Output, Error> {
+    for w in &inputs.warnings {
+        eprintln!("warning: {w}");
+    }
+    let outcome = herringbone::run(inputs, analysis)?;
+    for w in outcome.warnings() {
+        eprintln!("warning: {w}");
+    }
+    if let Some(dir) = out {
+        outcome.write(dir)?;
+    }
+    Ok(Output {
+        json: outcome.to_json()?,
+        text: outcome.text(),
+    })
+}
+
 /// True if the command line asked for `--json`.
 pub fn wants_json(cli: &crate::Cli) -> bool {
     use crate::Command::*;

@@ -158,6 +158,7 @@ fn json_has_exactly_the_interface_keys() {
         "pinion",
         "gear",
         "forces",
+        "schema_version",
     ];
     want.sort_unstable();
     assert_eq!(keys, want);

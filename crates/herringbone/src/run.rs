@@ -49,6 +49,12 @@ pub enum Analysis {
 #[serde(tag = "analysis", content = "outcome", rename_all = "snake_case")]
 pub enum Outcome {
     // ---- variants: geometry, stiffness, impact (stage helper A) ----
+    /// `geometry`.
+    Geometry(herringbone_geometry::GeometryOutcome),
+    /// `stiffness`.
+    Stiffness(Box<herringbone_contact::StiffnessOutcome>),
+    /// `impact`.
+    Impact(Box<herringbone_impact::ImpactOutcome>),
     // ---- variants: lumped simulate, lumped modal (helper B) ----
     // ---- variants: multibody start-up, sweep (helper C) ----
     // ---- variants: structure modal, response (helper D) ----
@@ -58,6 +64,20 @@ pub enum Outcome {
 pub type Progress<'a> = &'a mut dyn FnMut(&str, f64, f64);
 
 /// Run `analysis` on `inputs`.
+///
+/// ```
+/// use herringbone::{run, Analysis, Case, Inputs, Outcome};
+/// let inputs = Inputs::from_case(&Case::builtin())?;
+/// let outcome = run(&inputs, &Analysis::Geometry)?;
+/// let Outcome::Geometry(g) = &outcome else {
+///     unreachable!("a geometry analysis gives a geometry outcome")
+/// };
+/// assert!(g.summary.total_contact_ratio > 1.0);
+/// let json = outcome.to_json()?;
+/// assert_eq!(json["schema_version"], herringbone::SCHEMA_VERSION);
+/// assert_eq!(json["pinion"]["tip_diameter_mm"], g.summary.pinion.tip_diameter_mm);
+/// # Ok::<(), herringbone::Error>(())
+/// ```
 pub fn run(inputs: &Inputs, analysis: &Analysis) -> Result<Outcome> {
     run_with(inputs, analysis, &mut |_, _, _| {})
 }
@@ -67,6 +87,31 @@ pub fn run_with(inputs: &Inputs, analysis: &Analysis, progress: Progress) -> Res
     let _ = (inputs, progress);
     match analysis {
         // ---- arms: each helper replaces its own ----
+        Analysis::Geometry => Ok(Outcome::Geometry(
+            herringbone_geometry::GeometryOutcome::new(inputs.pair()?),
+        )),
+        Analysis::Stiffness => {
+            let cycle = crate::stages::mesh_cycle(inputs)?;
+            Ok(Outcome::Stiffness(Box::new(
+                herringbone_contact::StiffnessOutcome::new(inputs.pair()?, &inputs.stiffness, cycle)?,
+            )))
+        }
+        Analysis::Impact => {
+            // The LTCA once (unless [impact] gives the whole mesh-in state); the study
+            // re-runs it per modified pair.
+            let cycle = if crate::stages::impact_needs_cycle(inputs) {
+                Some(crate::stages::mesh_cycle(inputs)?)
+            } else {
+                None
+            };
+            let a = crate::stages::impact(inputs, cycle.as_ref())?;
+            Ok(Outcome::Impact(Box::new(herringbone_impact::ImpactOutcome::new(
+                inputs.pair()?,
+                a,
+                &inputs.stiffness,
+                &inputs.impact,
+            )?)))
+        }
         other => Err(Error::input(
             "<command>",
             format!("{other:?}"),
@@ -77,9 +122,15 @@ pub fn run_with(inputs: &Inputs, analysis: &Analysis, progress: Progress) -> Res
 
 impl Outcome {
     /// The JSON object of this outcome (what `--json` prints), with `schema_version`.
-    #[allow(unreachable_code, unused_variables)] // until the variants land
     pub fn to_json(&self) -> Result<serde_json::Value> {
-        let v: Result<serde_json::Value> = match *self {};
+        let json = |r: serde_json::Result<serde_json::Value>| {
+            r.map_err(|e| Error::solver(0.0, &[], format!("result not serialisable: {e}")))
+        };
+        let v: Result<serde_json::Value> = match self {
+            Outcome::Geometry(o) => json(serde_json::to_value(&o.summary)),
+            Outcome::Stiffness(o) => json(serde_json::to_value(&o.summary)),
+            Outcome::Impact(o) => json(serde_json::to_value(&o.summary)),
+        };
         let mut v = v?;
         if let serde_json::Value::Object(m) = &mut v {
             m.insert("schema_version".into(), SCHEMA_VERSION.into());
@@ -90,17 +141,27 @@ impl Outcome {
 
     /// The human-readable summary.
     pub fn text(&self) -> String {
-        match *self {}
+        match self {
+            Outcome::Geometry(o) => herringbone_report::geometry::text(o),
+            Outcome::Stiffness(o) => herringbone_report::stiffness::text(o),
+            Outcome::Impact(o) => herringbone_report::impact::text(o),
+        }
     }
 
     /// Write every file of this outcome (CSV, SVG, `summary.json`) into `dir`.
     pub fn write(&self, dir: &Path) -> Result<()> {
-        let _ = dir;
-        match *self {}
+        match self {
+            Outcome::Geometry(o) => herringbone_report::geometry::write(dir, o),
+            Outcome::Stiffness(o) => herringbone_report::stiffness::write(dir, o),
+            Outcome::Impact(o) => herringbone_report::impact::write(dir, o),
+        }
     }
 
     /// Warnings for stderr.
     pub fn warnings(&self) -> Vec<String> {
-        match *self {}
+        match self {
+            // The pair's warnings are the inputs' (`Inputs::warnings`).
+            Outcome::Geometry(_) | Outcome::Stiffness(_) | Outcome::Impact(_) => Vec::new(),
+        }
     }
 }
