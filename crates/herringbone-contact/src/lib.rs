@@ -33,7 +33,8 @@ pub use ltca::{
     MeshCycle, MeshInState,
 };
 pub use outcome::{
-    HalfStiffnessSummary, Iso6336Summary, MeshInSummary, StiffnessTables, StiffnessOutcome, StiffnessSummary,
+    HalfStiffnessSummary, Iso6336Summary, MeshInSummary, StiffnessOutcome, StiffnessSummary,
+    StiffnessTables,
 };
 pub use settings::{FaceCoupling, HalfMisalignment, Modification, StiffnessSettings};
 

@@ -24,7 +24,9 @@ pub mod profile;
 
 pub use case::{from_case, from_doc, spec_from_case, spec_from_doc};
 pub use drawing::{Marker, MeshDrawing, Polyline};
-pub use outcome::{ForcesSummary, GearCircles, GearDetails, GeometryDetails, GeometryOutcome, GeometrySummary};
+pub use outcome::{
+    ForcesSummary, GearCircles, GearDetails, GeometryDetails, GeometryOutcome, GeometrySummary,
+};
 pub use pair::{
     involute_polar_angle, CenterDistanceSpec, ContactLine, Gear, GearPair, GearSpec, Material,
     Member, NominalForces, Operating, OperatingSpec, PairSpec, PathOfContact,

@@ -155,9 +155,7 @@ impl GeometrySummary {
         GeometrySummary {
             transverse_module_mm: p.transverse_module() * 1e3,
             transverse_pressure_angle_deg: p.transverse_pressure_angle.to_degrees(),
-            working_transverse_pressure_angle_deg: p
-                .working_transverse_pressure_angle
-                .to_degrees(),
+            working_transverse_pressure_angle_deg: p.working_transverse_pressure_angle.to_degrees(),
             base_helix_angle_deg: p.base_helix_angle.to_degrees(),
             reference_center_distance_mm: p.reference_center_distance * 1e3,
             center_distance_mm: p.center_distance * 1e3,
@@ -215,7 +213,10 @@ mod tests {
         let back: GeometryOutcome = serde_json::from_str(&s).unwrap();
         assert_eq!(back, o);
         let v = serde_json::to_value(&o.summary).unwrap();
-        assert_eq!(v["pinion"]["tip_diameter_mm"], p.pinion.tip_diameter() * 1e3);
+        assert_eq!(
+            v["pinion"]["tip_diameter_mm"],
+            p.pinion.tip_diameter() * 1e3
+        );
         assert_eq!(o.drawing.limit_points.len(), 3);
     }
 }

@@ -3,7 +3,7 @@
 //! benchmarked in herringbone-contact.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use herringbone_impact::{corner_contact, impact, ImpactInputs, HalfSinePulse, CornerGeometry};
+use herringbone_impact::{corner_contact, impact, CornerGeometry, HalfSinePulse, ImpactInputs};
 use std::hint::black_box;
 
 fn paper_geometry() -> CornerGeometry {

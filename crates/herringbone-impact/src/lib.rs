@@ -31,17 +31,19 @@ pub mod outcome;
 pub mod sharing;
 pub mod study;
 
-pub use config::{options_from_case, options_from_doc, ComplianceDefinition, ImpactOptions, InertiaShare};
+pub use config::{
+    options_from_case, options_from_doc, ComplianceDefinition, ImpactOptions, InertiaShare,
+};
 pub use corner::{corner_contact, impact_velocity, CornerContact, CornerGeometry};
 pub use excitation::{impact_force_table, HalfSinePulse};
 pub use ltca::{mesh_in_conditions, needs_cycle};
 pub use mechanics::{equivalent_mass, impact, ImpactInputs, ImpactResult};
 pub use model::{analyse, corner_geometry, HalfImpact, ImpactAnalysis, MeshInCondition};
-pub use sharing::{EnteringPair, ImpactWindow};
 pub use outcome::{
     paper000_row, Half, HalfImpactSummary, HalvesSummary, ImpactForceTable, ImpactOutcome,
     ImpactSummary, StudyRowSummary,
 };
+pub use sharing::{EnteringPair, ImpactWindow};
 pub use study::{
     contact_ratio_study, contact_ratio_study_with, modified_spec, StudyRow, PAPER000_COEFFICIENTS,
     PAPER000_TABLE2,

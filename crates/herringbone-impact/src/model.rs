@@ -244,7 +244,10 @@ pub fn analyse(
 }
 
 /// Apply the `[impact]` overrides of `opts` to a state (or build it from them alone).
-pub fn apply_overrides(base: Option<MeshInCondition>, opts: &ImpactOptions) -> Result<MeshInCondition> {
+pub fn apply_overrides(
+    base: Option<MeshInCondition>,
+    opts: &ImpactOptions,
+) -> Result<MeshInCondition> {
     let need = |key: &str| {
         Error::input(
             format!("impact.{key}"),

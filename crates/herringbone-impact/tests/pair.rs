@@ -127,10 +127,14 @@ fn outcome_round_trips_through_json_with_its_study() {
         ..ImpactOptions::default()
     };
     let a = analyse(&p, [state(2e-6), state(3e-6)], &o).unwrap();
-    let rows = contact_ratio_study_with(&p.spec, &PAPER000_COEFFICIENTS, &o, |_| {
-        Ok([state(2e-6); 2])
-    })
-    .unwrap();
+    let rows =
+        contact_ratio_study_with(
+            &p.spec,
+            &PAPER000_COEFFICIENTS,
+            &o,
+            |_| Ok([state(2e-6); 2]),
+        )
+        .unwrap();
     let out = ImpactOutcome::from_parts(a, Some(rows));
     let s = serde_json::to_string(&out).unwrap();
     let back: ImpactOutcome = serde_json::from_str(&s).unwrap();
@@ -143,5 +147,8 @@ fn outcome_round_trips_through_json_with_its_study() {
     assert_eq!(v["study"].as_array().unwrap().len(), 5);
     assert_eq!(v["study"][0]["paper000_impact_force_n"], 8896.0);
     assert_eq!(out.force_table.phase.len(), 64);
-    assert_eq!(out.force_table.right, out.analysis.halves[1].force_table(64));
+    assert_eq!(
+        out.force_table.right,
+        out.analysis.halves[1].force_table(64)
+    );
 }

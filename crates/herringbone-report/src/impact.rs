@@ -50,7 +50,9 @@ pub fn text(o: &ImpactOutcome) -> String {
         h.instantaneous_base_radius_gear_mm
     });
     row(&mut s, "theta deg", &|h| h.theta_deg);
-    row(&mut s, "impact velocity v_s m/s", &|h| h.impact_velocity_m_s);
+    row(&mut s, "impact velocity v_s m/s", &|h| {
+        h.impact_velocity_m_s
+    });
     row(&mut s, "equivalent mass kg", &|h| h.equivalent_mass_kg);
     row(&mut s, "kinetic energy J", &|h| h.kinetic_energy_j);
     row(&mut s, "impact force (paper 000) N", &|h| h.impact_force_n);

@@ -61,13 +61,7 @@ pub fn text(o: &StiffnessOutcome) -> String {
     s
 }
 
-fn write_half(
-    dir: &Path,
-    name: &str,
-    face_width: f64,
-    c: &MeshCycle,
-    h: &HalfCycle,
-) -> Result<()> {
+fn write_half(dir: &Path, name: &str, face_width: f64, c: &MeshCycle, h: &HalfCycle) -> Result<()> {
     // Load sharing: one column per tooth pair label.
     let labels: Vec<String> = h.pair_labels.iter().map(|j| format!("pair_{j}")).collect();
     let mut headers: Vec<&str> = vec!["phase"];

@@ -93,7 +93,11 @@ pub fn run_with(inputs: &Inputs, analysis: &Analysis, progress: Progress) -> Res
         Analysis::Stiffness => {
             let cycle = crate::stages::mesh_cycle(inputs)?;
             Ok(Outcome::Stiffness(Box::new(
-                herringbone_contact::StiffnessOutcome::new(inputs.pair()?, &inputs.stiffness, cycle)?,
+                herringbone_contact::StiffnessOutcome::new(
+                    inputs.pair()?,
+                    &inputs.stiffness,
+                    cycle,
+                )?,
             )))
         }
         Analysis::Impact => {
@@ -105,12 +109,14 @@ pub fn run_with(inputs: &Inputs, analysis: &Analysis, progress: Progress) -> Res
                 None
             };
             let a = crate::stages::impact(inputs, cycle.as_ref())?;
-            Ok(Outcome::Impact(Box::new(herringbone_impact::ImpactOutcome::new(
-                inputs.pair()?,
-                a,
-                &inputs.stiffness,
-                &inputs.impact,
-            )?)))
+            Ok(Outcome::Impact(Box::new(
+                herringbone_impact::ImpactOutcome::new(
+                    inputs.pair()?,
+                    a,
+                    &inputs.stiffness,
+                    &inputs.impact,
+                )?,
+            )))
         }
         other => Err(Error::input(
             "<command>",

@@ -54,7 +54,9 @@
 pub mod cycle;
 pub mod half;
 
-pub use cycle::{cycle_invocations, mesh_cycle, mesh_cycle_with, normal_load, MeshCycle, MeshInState};
+pub use cycle::{
+    cycle_invocations, mesh_cycle, mesh_cycle_with, normal_load, MeshCycle, MeshInState,
+};
 pub use half::{ContactPoint, CycleWorkspace, HalfCycle, HalfModel};
 
 /// Samples of each gear's compliance table along the profile.
