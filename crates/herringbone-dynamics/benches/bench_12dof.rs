@@ -6,7 +6,7 @@
 //! C and SciPy come from scripts/bench_vs_reference.sh (same run, same machine).
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use herringbone_dynamics::case;
+use herringbone_dynamics::settings::DynamicsSettings;
 use herringbone_dynamics::sim::{run_rms, Atol, Method, RunSettings};
 use herringbone_dynamics::twelve::Model12;
 use std::hint::black_box;
@@ -14,7 +14,7 @@ use std::hint::black_box;
 const CASE: &str = include_str!("../../../examples/bench_12dof_lumped.toml");
 
 fn bench(c: &mut Criterion) {
-    let p = case::read(CASE, "bench_12dof_lumped.toml")
+    let p = DynamicsSettings::from_case(CASE, "bench_12dof_lumped.toml")
         .unwrap()
         .params12(None, &Default::default())
         .unwrap();

@@ -6,7 +6,7 @@
 //! default all — one variant alone is what
 //! `valgrind --tool=callgrind` is run on to count instructions per solve).
 
-use herringbone_dynamics::case;
+use herringbone_dynamics::settings::DynamicsSettings;
 use herringbone_dynamics::sim::{run_rms, Atol, Method, RunSettings};
 use herringbone_dynamics::twelve::Model12;
 use std::time::Instant;
@@ -20,7 +20,7 @@ fn main() {
         .unwrap_or(30)
         .max(1);
     let only = std::env::args().nth(2);
-    let p = case::read(CASE, "bench_12dof_lumped.toml")
+    let p = DynamicsSettings::from_case(CASE, "bench_12dof_lumped.toml")
         .and_then(|c| c.params12(None, &Default::default()))
         .expect("bench case");
     let model = Model12::new(p).expect("model");

@@ -276,7 +276,7 @@ pub fn resample_periodic(phase: &[f64], value: &[f64], n: usize, key: &str) -> R
 
 /// The mesh-in impact force F_s(φ) of one helical half.
 #[derive(Debug, Clone, PartialEq)]
-pub enum ImpactPulse {
+pub enum MeshInPulse {
     /// No impact force.
     None,
     /// F_peak sin(π φ / w) for φ < w (paper 000's pulse as the bench models it).
@@ -296,12 +296,12 @@ pub enum ImpactPulse {
     },
 }
 
-impl ImpactPulse {
+impl MeshInPulse {
     /// Check the parameters; `key` names the section in errors.
     pub fn validate(&self, key: &str) -> Result<()> {
         match self {
-            ImpactPulse::None => Ok(()),
-            ImpactPulse::HalfSine {
+            MeshInPulse::None => Ok(()),
+            MeshInPulse::HalfSine {
                 peak_n,
                 width_fraction,
             } => {
@@ -310,7 +310,7 @@ impl ImpactPulse {
                     .in_open(0.0, 1.0)?;
                 Ok(())
             }
-            ImpactPulse::Table {
+            MeshInPulse::Table {
                 force_n,
                 width_fraction,
             } => {
@@ -337,12 +337,12 @@ impl ImpactPulse {
     /// Time mean over one mesh period (N).
     pub fn mean(&self) -> f64 {
         match self {
-            ImpactPulse::None => 0.0,
-            ImpactPulse::HalfSine {
+            MeshInPulse::None => 0.0,
+            MeshInPulse::HalfSine {
                 peak_n,
                 width_fraction,
             } => peak_n * 2.0 / std::f64::consts::PI * width_fraction,
-            ImpactPulse::Table {
+            MeshInPulse::Table {
                 force_n,
                 width_fraction,
             } => {
@@ -361,14 +361,14 @@ impl ImpactPulse {
     /// Peak value (N).
     pub fn peak(&self) -> f64 {
         match self {
-            ImpactPulse::None => 0.0,
-            ImpactPulse::HalfSine { peak_n, .. } => *peak_n,
-            ImpactPulse::Table { force_n, .. } => force_n.iter().cloned().fold(0.0, f64::max),
+            MeshInPulse::None => 0.0,
+            MeshInPulse::HalfSine { peak_n, .. } => *peak_n,
+            MeshInPulse::Table { force_n, .. } => force_n.iter().cloned().fold(0.0, f64::max),
         }
     }
 }
 
-/// The hot-loop form of [`ImpactPulse`]: precomputed constants, laid out so
+/// The hot-loop form of [`MeshInPulse`]: precomputed constants, laid out so
 /// that the common case (outside the pulse, φ ≥ w) is a single comparison.
 #[derive(Debug, Clone)]
 pub(crate) struct Pulse {
@@ -393,7 +393,7 @@ enum PulseKind {
 }
 
 impl Pulse {
-    pub(crate) fn new(p: &ImpactPulse) -> Self {
+    pub(crate) fn new(p: &MeshInPulse) -> Self {
         let none = Pulse {
             wfrac: 0.0,
             kind: PulseKind::None,
@@ -404,8 +404,8 @@ impl Pulse {
             last: 0,
         };
         match p {
-            ImpactPulse::None => none,
-            ImpactPulse::HalfSine {
+            MeshInPulse::None => none,
+            MeshInPulse::HalfSine {
                 peak_n,
                 width_fraction,
             } => Pulse {
@@ -415,7 +415,7 @@ impl Pulse {
                 pi_over_w: std::f64::consts::PI / width_fraction,
                 ..none
             },
-            ImpactPulse::Table {
+            MeshInPulse::Table {
                 force_n,
                 width_fraction,
             } => {
@@ -523,7 +523,7 @@ mod tests {
 
     #[test]
     fn half_sine_mean_is_2_over_pi_peak_width() {
-        let p = ImpactPulse::HalfSine {
+        let p = MeshInPulse::HalfSine {
             peak_n: 6000.0,
             width_fraction: 0.1,
         };
@@ -535,7 +535,7 @@ mod tests {
         let f: Vec<f64> = (0..2000)
             .map(|i| 6000.0 * (std::f64::consts::PI * i as f64 / 2000.0).sin())
             .collect();
-        let tp = ImpactPulse::Table {
+        let tp = MeshInPulse::Table {
             force_n: f,
             width_fraction: 0.1,
         };

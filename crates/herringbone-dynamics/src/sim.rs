@@ -55,7 +55,8 @@ pub trait GearModel: OdeSystem {
 }
 
 /// The integration method.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(tag = "name", rename_all = "snake_case")]
 pub enum Method {
     /// Classical RK4 with a fixed number of steps per mesh period.
     Rk4 {
@@ -82,7 +83,8 @@ pub enum Method {
 }
 
 /// Absolute tolerance of the adaptive method.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Atol {
     /// A displacement scale (m): the model turns it into per-state tolerances
     /// (angles scale/R, velocities × 2π f_m — the bench's rule).
@@ -103,7 +105,7 @@ impl Method {
 }
 
 /// How long to run and how to sample.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RunSettings {
     /// Mesh cycles integrated and discarded before statistics.
     pub discard_cycles: u32,
@@ -175,7 +177,7 @@ impl RunSettings {
 }
 
 /// Integrator counters of a run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 pub struct Counters {
     /// Attempted steps (accepted + rejected).
     pub steps: u64,
@@ -220,7 +222,7 @@ impl<M: GearModel + ?Sized> Sink<M> for RmsSink {
 
 /// Every output channel at every kept sample (preallocated, no per-sample
 /// allocation).
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Record {
     pub time_s: Vec<f64>,
     pub mesh_acceleration: Vec<f64>,

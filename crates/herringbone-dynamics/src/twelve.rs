@@ -21,7 +21,7 @@
 //! impact can be staggered by a fraction of the mesh period (`stagger`), which
 //! breaks the halves' symmetry as manufacturing would.
 
-use crate::excitation::{phase_fraction, phase_fraction0, ImpactPulse, PhaseTable, Pulse};
+use crate::excitation::{phase_fraction, phase_fraction0, MeshInPulse, PhaseTable, Pulse};
 use crate::sim::{GearModel, MeshState};
 use herringbone_core::{check, Error, Result};
 use herringbone_ode::OdeSystem;
@@ -62,7 +62,7 @@ pub struct Params12 {
     /// Mesh stiffness per half over one mesh period (N/m), phase j/n.
     pub k_table: Vec<f64>,
     /// Impact force per half.
-    pub impact: ImpactPulse,
+    pub impact: MeshInPulse,
     /// Pinion axial bearing (0 = floating pinion).
     pub k_pz: f64,
     pub c_pz: f64,
@@ -74,7 +74,7 @@ pub struct Params12 {
     /// given here with `stagger = 0`.
     pub k_table_right: Vec<f64>,
     /// The right half's own impact pulse; `None`: the right half uses `impact`.
-    pub impact_right: Option<ImpactPulse>,
+    pub impact_right: Option<MeshInPulse>,
 }
 
 impl Params12 {
@@ -453,7 +453,7 @@ impl GearModel for Model12 {
             // alone (the pipeline notes this).
             Err(e) if self.params.impact.mean() > 0.0 => {
                 let mut m = self.clone();
-                m.params.impact = ImpactPulse::None;
+                m.params.impact = MeshInPulse::None;
                 m.static_state(y).map(|_| ()).map_err(|_| e)
             }
             Err(e) => Err(e),

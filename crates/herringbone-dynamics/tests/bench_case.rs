@@ -2,7 +2,7 @@
 //! (examples/bench_12dof_lumped.toml), against the reference values of
 //! ../shared/bench/README.md.
 
-use herringbone_dynamics::case;
+use herringbone_dynamics::settings::DynamicsSettings;
 use herringbone_dynamics::sim::{run_rms, Atol, Method, RunSettings};
 use herringbone_dynamics::twelve::Model12;
 
@@ -12,7 +12,7 @@ const REF_MESH: f64 = 100.7789;
 const REF_AXIAL: f64 = 44.0555;
 
 fn model() -> Model12 {
-    let c = case::read(CASE, "bench_12dof_lumped.toml").unwrap();
+    let c = DynamicsSettings::from_case(CASE, "bench_12dof_lumped.toml").unwrap();
     Model12::new(c.params12(None, &Default::default()).unwrap()).unwrap()
 }
 

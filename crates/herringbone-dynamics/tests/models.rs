@@ -1,7 +1,7 @@
 //! Invariants and closed-form checks of the lumped models.
 
-use herringbone_dynamics::case;
-use herringbone_dynamics::excitation::ImpactPulse;
+use herringbone_dynamics::settings::DynamicsSettings;
+use herringbone_dynamics::excitation::MeshInPulse;
 use herringbone_dynamics::modal::{self, linearize12, linearize_torsional};
 use herringbone_dynamics::sim::{run_record, run_rms, Atol, GearModel, Method, RunSettings};
 use herringbone_dynamics::six::{Model6, ModelTorsional, SixOptions};
@@ -60,7 +60,7 @@ fn undamped_linear_12dof_conserves_energy() {
     p.k_table = vec![k0; 16];
     p.T_p = 0.0;
     p.T_g = 0.0;
-    p.impact = ImpactPulse::None;
+    p.impact = MeshInPulse::None;
     let lin = linearize12(&p);
     let mut m = Model12::new(p).unwrap();
     let n = 12;
@@ -108,7 +108,7 @@ fn torsional_harmonic_response_matches_closed_form() {
     let k0 = p.k_mean();
     p.k_table = vec![k0; 8];
     p.half_backlash_m = 0.0;
-    p.impact = ImpactPulse::None;
+    p.impact = MeshInPulse::None;
     let e = 1e-6;
     let cb = p.beta_1_rad.cos();
     let w = 2.0 * std::f64::consts::PI / p.mesh_period_s;
@@ -197,7 +197,7 @@ fn right_half_table_equal_to_the_left_changes_nothing_and_a_shifted_one_equals_s
     let n = base.k_table.len();
     assert_eq!(n % 2, 0, "bench table length is even");
     let mut rot = base.clone();
-    rot.impact = ImpactPulse::None;
+    rot.impact = MeshInPulse::None;
     let mut staggered = rot.clone();
     staggered.stagger = 0.5;
     rot.k_table_right = (0..n).map(|j| base.k_table[(j + n / 2) % n]).collect();
@@ -325,24 +325,20 @@ fn dp54_and_rk4_agree_on_torsional_and_six_dof() {
 #[test]
 fn lumped_validation_names_keys() {
     let bad = CASE.replace("k_table_n = 256", "k_table_n = 255");
-    let e = case::read(&bad, "b.toml")
-        .unwrap()
-        .params12(None, &Default::default())
-        .unwrap_err();
+    // [lumped] is validated when the case is read.
+    let e = DynamicsSettings::from_case(&bad, "b.toml").unwrap_err();
     assert!(e.to_string().contains("lumped.k_table_n"), "{e}");
     let bad = CASE.replace("m_p = ", "m_p = -");
-    let e = case::read(&bad, "b.toml")
-        .unwrap()
-        .params12(None, &Default::default())
-        .unwrap_err();
+    // [lumped] is validated when the case is read.
+    let e = DynamicsSettings::from_case(&bad, "b.toml").unwrap_err();
     assert!(e.to_string().contains("lumped.m_p"), "{e}");
     let bad = CASE.replace("method = \"dp54\"", "method = \"euler\"");
-    let e = case::read(&bad, "b.toml").unwrap_err();
+    let e = DynamicsSettings::from_case(&bad, "b.toml").unwrap_err();
     assert!(e.to_string().contains("run.method"), "{e}");
     let bad = CASE
         .replace("steps_per_period = 200", "steps_per_period = 150")
         .replace("method = \"dp54\"", "method = \"rk4\"");
-    let e = case::read(&bad, "b.toml").unwrap_err();
+    let e = DynamicsSettings::from_case(&bad, "b.toml").unwrap_err();
     assert!(e.to_string().contains("run.steps_per_period"), "{e}");
 }
 

@@ -4,7 +4,7 @@
 //! and end are time events. Locating them must leave the RMS values where the
 //! tight-tolerance reference puts them, and land on every contact loss/regain.
 
-use herringbone_dynamics::case;
+use herringbone_dynamics::settings::DynamicsSettings;
 use herringbone_dynamics::sim::{run_rms, Atol, Method, RunSettings};
 use herringbone_dynamics::twelve::Model12;
 use herringbone_ode::OdeSystem;
@@ -19,7 +19,7 @@ const REF_MESH_FULL: f64 = 100.778922;
 const REF_AXIAL_FULL: f64 = 44.055477;
 
 fn model() -> Model12 {
-    let c = case::read(CASE, "bench_12dof_lumped.toml").unwrap();
+    let c = DynamicsSettings::from_case(CASE, "bench_12dof_lumped.toml").unwrap();
     Model12::new(c.params12(None, &Default::default()).unwrap()).unwrap()
 }
 
@@ -106,7 +106,7 @@ fn locating_switching_keeps_bench_rms() {
 #[test]
 fn torsional_and_6dof_models_locate_their_backlash_boundaries() {
     use herringbone_dynamics::six::{Model6, ModelTorsional, SixOptions};
-    let c = case::read(CASE, "bench_12dof_lumped.toml").unwrap();
+    let c = DynamicsSettings::from_case(CASE, "bench_12dof_lumped.toml").unwrap();
     let p = c.params12(None, &Default::default()).unwrap();
     let rk4 = |steps_per_period, locate| RunSettings {
         method: Method::Rk4 { steps_per_period },

@@ -3,7 +3,9 @@
 //! Every file is written to a temporary name in the same directory and renamed
 //! into place, so an interrupted run never leaves a half-written file.
 
+pub mod lumped_modal;
 pub mod plot;
+pub mod simulate;
 
 use herringbone_core::{Error, Result};
 use std::io::Write;

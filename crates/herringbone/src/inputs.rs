@@ -22,7 +22,7 @@ pub struct Inputs {
     /// `[impact]` (defaults when absent).
     pub impact: herringbone_impact::ImpactOptions,
     /// `[model]`, `[run]`, `[lumped]`, `[bearings]`, `[damping]`, `[mesh]`.
-    pub dynamics: herringbone_dynamics::case::DynamicsCase,
+    pub dynamics: herringbone_dynamics::DynamicsSettings,
     /// `[multibody]`, validated when `model.kind = "multibody"`.
     pub multibody: Option<herringbone_multibody::config::MultibodyConfig>,
     /// `[[shaft]]`, `[housing]`, `[response]`.
@@ -48,7 +48,7 @@ impl Inputs {
         };
         let stiffness = c.take(herringbone_contact::StiffnessSettings::from_doc(&doc));
         let impact = c.take(herringbone_impact::config::options_from_doc(&doc));
-        let dynamics = c.take(herringbone_dynamics::case::read_doc(&doc));
+        let dynamics = c.take(herringbone_dynamics::DynamicsSettings::from_doc(&doc));
         let multibody = if doc.get_str("model.kind")?.as_deref() == Some("multibody") {
             match &pair {
                 Some(p) => c.take(herringbone_multibody::config::MultibodyConfig::from_doc(

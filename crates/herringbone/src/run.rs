@@ -50,6 +50,10 @@ pub enum Analysis {
 pub enum Outcome {
     // ---- variants: geometry, stiffness, impact (stage helper A) ----
     // ---- variants: lumped simulate, lumped modal (helper B) ----
+    /// `simulate` of a lumped model (12-DOF, 6-DOF, torsional).
+    Simulate(herringbone_dynamics::SimulateOutcome),
+    /// `modal` of a lumped model.
+    LumpedModal(herringbone_dynamics::LumpedModalOutcome),
     // ---- variants: multibody start-up, sweep (helper C) ----
     // ---- variants: structure modal, response (helper D) ----
 }
@@ -67,6 +71,13 @@ pub fn run_with(inputs: &Inputs, analysis: &Analysis, progress: Progress) -> Res
     let _ = (inputs, progress);
     match analysis {
         // ---- arms: each helper replaces its own ----
+        // lumped simulate, lumped modal (helper B)
+        Analysis::Simulate if inputs.multibody.is_none() => {
+            crate::pipeline::simulate_inputs(inputs).map(Outcome::Simulate)
+        }
+        Analysis::Modal if !has_structure(inputs) => {
+            crate::pipeline::lumped_modal_inputs(inputs).map(Outcome::LumpedModal)
+        }
         other => Err(Error::input(
             "<command>",
             format!("{other:?}"),
@@ -75,11 +86,20 @@ pub fn run_with(inputs: &Inputs, analysis: &Analysis, progress: Progress) -> Res
     }
 }
 
+/// True if `modal` of this case is the structure's (`[[shaft]]`/`[housing]`).
+fn has_structure(inputs: &Inputs) -> bool {
+    ["shaft", "housing"]
+        .iter()
+        .any(|s| inputs.case.has_section(s).unwrap_or(false))
+}
+
 impl Outcome {
     /// The JSON object of this outcome (what `--json` prints), with `schema_version`.
-    #[allow(unreachable_code, unused_variables)] // until the variants land
     pub fn to_json(&self) -> Result<serde_json::Value> {
-        let v: Result<serde_json::Value> = match *self {};
+        let v: Result<serde_json::Value> = match self {
+            Outcome::Simulate(o) => o.to_json(),
+            Outcome::LumpedModal(o) => to_value(&o.summary),
+        };
         let mut v = v?;
         if let serde_json::Value::Object(m) = &mut v {
             m.insert("schema_version".into(), SCHEMA_VERSION.into());
@@ -90,17 +110,30 @@ impl Outcome {
 
     /// The human-readable summary.
     pub fn text(&self) -> String {
-        match *self {}
+        match self {
+            Outcome::Simulate(o) => herringbone_report::simulate::text(o),
+            Outcome::LumpedModal(o) => herringbone_report::lumped_modal::text(o),
+        }
     }
 
     /// Write every file of this outcome (CSV, SVG, `summary.json`) into `dir`.
     pub fn write(&self, dir: &Path) -> Result<()> {
-        let _ = dir;
-        match *self {}
+        match self {
+            Outcome::Simulate(o) => herringbone_report::simulate::write(dir, o),
+            Outcome::LumpedModal(o) => herringbone_report::lumped_modal::write(dir, o),
+        }
     }
 
     /// Warnings for stderr.
     pub fn warnings(&self) -> Vec<String> {
-        match *self {}
+        match self {
+            Outcome::Simulate(o) => o.warnings.clone(),
+            Outcome::LumpedModal(o) => o.warnings.clone(),
+        }
     }
+}
+
+/// Serialise a summary.
+fn to_value<T: Serialize>(v: &T) -> Result<serde_json::Value> {
+    serde_json::to_value(v).map_err(|e| Error::io("<summary>", e))
 }

@@ -3,7 +3,7 @@
 // Each test binary includes this module and uses a subset of it.
 #![allow(dead_code)]
 
-use herringbone_dynamics::case;
+use herringbone_dynamics::settings::DynamicsSettings;
 use herringbone_dynamics::twelve::Params12;
 
 /// ../shared/bench/params.json through `[lumped]`.
@@ -11,6 +11,6 @@ pub const CASE: &str = include_str!("../../../../examples/bench_12dof_lumped.tom
 
 /// The bench case's 12-DOF parameters.
 pub fn bench_params() -> Params12 {
-    let c = case::read(CASE, "bench.toml").unwrap();
+    let c = DynamicsSettings::from_case(CASE, "bench.toml").unwrap();
     c.params12(None, &Default::default()).unwrap()
 }

@@ -1,0 +1,423 @@
+//! The lumped dynamic response of a case: parameters ([`crate::params`]) → model
+//! (12-DOF, 6-DOF or torsional, optionally nondimensional) → integration over the
+//! discarded and kept mesh cycles ([`crate::sim`]) → statistics of the kept
+//! cycles ([`SimulateSummary`]: RMS and peak-to-peak accelerations, dynamic
+//! factor W_max / W_static, contact-loss and back-side fractions, DTE
+//! peak-to-peak, the Poincaré period, the mesh harmonics of the Hann spectrum).
+//!
+//! [`SimulateOutcome`] holds the summary (its serialisation is `simulate --json`),
+//! the time series, the spectra and the Poincaré section the report renders.
+
+use crate::nondim::Nondim;
+use crate::params::{self, right_on_common_phase, Upstream};
+use crate::settings::{DynamicsSettings, ModelKind};
+use crate::sim::{self, Atol, Counters, GearModel, Method, Record, RunSettings};
+use crate::six::{ContactPath, Model6, ModelTorsional, SixOptions};
+use crate::twelve::{Model12, Params12};
+use herringbone_analysis as an;
+use herringbone_core::{Error, Result};
+use herringbone_geometry::GearPair;
+use herringbone_ode::OdeSystem;
+use serde::{Deserialize, Serialize};
+
+/// The `simulate --json` object: ../shared/docs/interface.md's keys, then the
+/// extras.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+pub struct SimulateSummary {
+    /// `"12dof"`, `"6dof"` or `"torsional"`.
+    pub model: String,
+    /// `"rk4"`, `"dp54"` or `"bdf"`.
+    pub integrator: String,
+    /// Attempted integration steps (accepted + rejected).
+    pub steps: u64,
+    /// Right-hand-side evaluations of the integrator.
+    pub rhs_evaluations: u64,
+    /// Wall time of the integration (s).
+    pub wall_time_s: f64,
+    /// f_m = 1 / T_m (Hz).
+    pub mesh_frequency_hz: f64,
+    /// RMS circumferential mesh acceleration of the left pair (m/s²).
+    pub rms_mesh_acceleration_m_s2: f64,
+    /// RMS pinion axial acceleration (m/s²).
+    pub rms_axial_acceleration_m_s2: f64,
+    /// Largest dynamic mesh force of either half (N).
+    pub max_dynamic_mesh_force_n: f64,
+    /// W_max / W_static.
+    pub dynamic_factor: f64,
+    /// Fraction of the kept time with |Δ| < b (both halves' mean).
+    pub contact_loss_fraction: f64,
+    /// Fraction of the kept time with Δ < −b (both halves' mean).
+    pub back_side_contact_fraction: f64,
+    pub peak_to_peak_mesh_acceleration_m_s2: f64,
+    pub peak_to_peak_axial_acceleration_m_s2: f64,
+    /// Mean dynamic mesh force of the two halves (N).
+    pub mean_dynamic_mesh_force_n: f64,
+    /// Static normal mesh force of one half from the torque (N).
+    pub static_mesh_force_n: f64,
+    /// Peak-to-peak of the left mesh deflection Δ₁ (µm).
+    pub dte_peak_to_peak_um: f64,
+    /// RMS of the floating pinion's axial rigid-body (centre-of-mass) acceleration
+    /// ½(z̈_p1 + z̈_p2) = −sin β (W₁ − W₂)/(2 m_p) (12-DOF without a pinion axial
+    /// bearing; the shaft coupling cancels). Zero for identical halves: only the
+    /// difference of the halves' mesh forces moves the pinion as a whole.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rms_pinion_axial_com_acceleration_m_s2: Option<f64>,
+    /// Rejected steps (0 for RK4).
+    pub rejected_steps: u64,
+    /// Kept samples.
+    pub samples: usize,
+    pub discard_cycles: u32,
+    pub keep_cycles: u32,
+    /// Smallest k ≤ 8 for which the Poincaré points repeat every k cycles (0: none).
+    pub steady_state_period_cycles: usize,
+    /// RMS change of the Poincaré points from one cycle to the next, relative
+    /// (absent when not finite, e.g. a single kept cycle).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cycle_to_cycle_change: Option<f64>,
+    /// The mesh-acceleration amplitude at h f_m, h = 1..6.
+    pub mesh_harmonics: Vec<MeshHarmonic>,
+}
+
+/// The Hann-spectrum line of the mesh acceleration at a mesh harmonic.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+pub struct MeshHarmonic {
+    /// h.
+    pub harmonic: u32,
+    /// h f_m (Hz).
+    pub frequency_hz: f64,
+    /// Largest amplitude within ±2 bins of h f_m (m/s²).
+    pub mesh_acceleration_amplitude_m_s2: f64,
+}
+
+/// Hann-windowed one-sided amplitude spectra of the two output accelerations
+/// ([`herringbone_analysis::spectrum`]) over the kept samples.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct AccelerationSpectra {
+    pub frequency_hz: Vec<f64>,
+    pub mesh_acceleration_amplitude_m_s2: Vec<f64>,
+    pub axial_acceleration_amplitude_m_s2: Vec<f64>,
+}
+
+/// The left mesh at the start of every kept mesh period.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct PoincareSection {
+    pub time_s: Vec<f64>,
+    /// Δ₁ (m).
+    pub delta_1_m: Vec<f64>,
+    /// dΔ₁/dt (m/s).
+    pub delta_dot_1_m_s: Vec<f64>,
+}
+
+/// Everything a lumped simulation produces.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SimulateOutcome {
+    /// The `simulate --json` object.
+    pub summary: SimulateSummary,
+    /// The case's source name.
+    pub source: String,
+    /// The run settings used.
+    pub settings: RunSettings,
+    /// b (m): half the normal backlash.
+    pub half_backlash_m: f64,
+    /// Every channel at every kept sample (SI).
+    pub record: Record,
+    /// Spectra of the mesh and axial acceleration.
+    pub spectra: AccelerationSpectra,
+    /// Poincaré section of the left mesh.
+    pub poincare: PoincareSection,
+    /// Where the inputs came from (printed in the text output).
+    pub notes: Vec<String>,
+    /// Warnings (the pair's and the run's; printed on stderr).
+    pub warnings: Vec<String>,
+}
+
+impl SimulateOutcome {
+    /// The `simulate --json` object (the serialised summary; the facade's
+    /// `Outcome::to_json` adds `schema_version`).
+    pub fn to_json(&self) -> Result<serde_json::Value> {
+        serde_json::to_value(&self.summary)
+            .map_err(|e| Error::io("<simulate summary>", e))
+    }
+}
+
+/// Simulate a case: `pair` (ignored with `[lumped]`; required otherwise), the
+/// upstream stages' results `up` and the validated settings `s`.
+///
+/// ```
+/// use herringbone_dynamics::{simulate, settings::DynamicsSettings, params::Upstream};
+/// let text = include_str!("../../../examples/bench_12dof_lumped.toml")
+///     .replace("discard_cycles = 100", "discard_cycles = 2")
+///     .replace("keep_cycles = 200", "keep_cycles = 4");
+/// let s = DynamicsSettings::from_case(&text, "bench.toml").unwrap();
+/// let out = simulate::simulate(None, &Upstream::default(), &s).unwrap();
+/// assert_eq!(out.summary.model, "12dof");
+/// assert_eq!(out.summary.samples, 400);
+/// ```
+pub fn simulate(
+    pair: Option<&GearPair>,
+    up: &Upstream,
+    s: &DynamicsSettings,
+) -> Result<SimulateOutcome> {
+    let pair = if s.is_lumped() { None } else { pair };
+    let (mut p12, mut notes) = params::params12(pair, up, s)?;
+    let mut warnings = pair.map(|p| p.warnings.clone()).unwrap_or_default();
+    if s.is_lumped() {
+        notes.push("lumped parameters from [lumped]".into());
+    }
+    let f0 = p12.T_p / p12.R_p;
+    if p12.impact.mean() >= f0 {
+        warnings.push(format!(
+            "the time-mean impact force {:.0} N exceeds the transmitted force {:.0} N per half: the mean mesh force of the run will be negative (back-side contact); see docs/validation.md, Paper 000 Table 3",
+            p12.impact.mean(),
+            f0
+        ));
+        notes.push(format!(
+            "the time-mean impact force {:.0} N exceeds the transmitted force {:.0} N per half: no loaded static equilibrium exists with it, so the run starts from the equilibrium under the torques alone",
+            p12.impact.mean(),
+            f0
+        ));
+    }
+    let scales = nondim_scales(s, &p12)?;
+    let mut out = match s.kind {
+        ModelKind::TwelveDof => {
+            let (sb, m_p, floating) = (
+                p12.beta_1_rad.sin(),
+                p12.m_p,
+                p12.k_pz == 0.0 && p12.c_pz == 0.0,
+            );
+            let m = Model12::new(p12)?;
+            let mut out = run_case_model(m, scales, s, notes, warnings)?;
+            if floating {
+                let f = &out.record.force;
+                let a: Vec<f64> = f[0]
+                    .iter()
+                    .zip(&f[1])
+                    .map(|(w1, w2)| -sb * (w1 - w2) / (2.0 * m_p))
+                    .collect();
+                out.summary.rms_pinion_axial_com_acceleration_m_s2 = Some(an::rms(&a));
+            }
+            out
+        }
+        ModelKind::SixDof => {
+            // Paper 001's model merges the halves: with a right table of its own the
+            // merged stiffness is the mean of the halves at the common phase (the
+            // impact stays the left half's, doubled).
+            if !p12.k_table_right.is_empty() && p12.k_table_right.len() == p12.k_table.len() {
+                let r = right_on_common_phase(&p12);
+                for (l, r) in p12.k_table.iter_mut().zip(r) {
+                    *l = 0.5 * (*l + r);
+                }
+                notes.push("6-DOF: the halves merged; mesh stiffness = mean of the two halves' tables at the common phase".into());
+            }
+            let path = pair.map(|g| {
+                let pc = g.path_of_contact();
+                ContactPath {
+                    start: pc.start,
+                    pitch_point: pc.pitch_point,
+                    end: pc.end,
+                    line_of_action_length: pc.line_of_action_length,
+                    base_pitch: g.transverse_base_pitch(),
+                }
+            });
+            let opts = SixOptions {
+                friction_coefficient: s.friction_coefficient,
+                path,
+                te_amplitude_m: s.te_amplitude_m,
+                rayleigh: s.rayleigh,
+            };
+            run_case_model(Model6::new(p12, opts)?, scales, s, notes, warnings)?
+        }
+        ModelKind::Torsional => {
+            let m = ModelTorsional::new(p12, s.te_amplitude_m)?;
+            run_case_model(m, scales, s, notes, warnings)?
+        }
+        ModelKind::Multibody => return Err(multibody_error("simulate")),
+    };
+    out.source = s.source.clone();
+    Ok(out)
+}
+
+/// The error of a lumped analysis asked of a `model.kind = "multibody"` case.
+pub(crate) fn multibody_error(what: &str) -> Error {
+    Error::input(
+        "model.kind",
+        "\"multibody\"",
+        format!("the lumped {what} needs model.kind = \"12dof\", \"6dof\" or \"torsional\"; the multibody model is run by herringbone::run"),
+    )
+}
+
+/// (ω_n, L) when the case asks for the nondimensional form.
+fn nondim_scales(s: &DynamicsSettings, p: &Params12) -> Result<Option<(f64, f64)>> {
+    if s.nondimensional {
+        Ok(Some(crate::nondim::scales(p)?))
+    } else {
+        Ok(None)
+    }
+}
+
+/// Run a built model, in nondimensional form if `scales` = Some((ω_n, L)): the
+/// record and statistics come back in SI either way.
+pub fn run_case_model<M: GearModel>(
+    m: M,
+    scales: Option<(f64, f64)>,
+    s: &DynamicsSettings,
+    mut notes: Vec<String>,
+    warnings: Vec<String>,
+) -> Result<SimulateOutcome> {
+    let Some((omega, length)) = scales else {
+        return run_model(m, s, notes, warnings);
+    };
+    let mut nd = Nondim::new(m, omega, length)?;
+    let mut settings = s.run.clone();
+    // Tolerances given per state are on y; the integrator sees ȳ.
+    if let Method::Dp54 {
+        atol: Atol::PerState(a),
+        ..
+    }
+    | Method::Bdf {
+        atol: Atol::PerState(a),
+        ..
+    } = &mut settings.method
+    {
+        *a = nd.scale_atol(a)?;
+    }
+    notes.push(format!(
+        "nondimensional form: tau = omega_n t with omega_n = {omega:.6e} rad/s, displacements / {:.6e} m",
+        length
+    ));
+    let t0 = std::time::Instant::now();
+    let (mut record, counters) = sim::run_record(&mut nd, &settings)?;
+    let wall = t0.elapsed().as_secs_f64();
+    for t in &mut record.time_s {
+        *t /= omega;
+    }
+    let dim = nd.dim();
+    for row in record.poincare_states.chunks_mut(dim) {
+        nd.to_si_state(row);
+    }
+    let integrator = settings.method.name();
+    outcome(
+        nd.inner(),
+        integrator,
+        counters,
+        wall,
+        record,
+        s,
+        notes,
+        warnings,
+    )
+}
+
+/// Run a built model with the case's settings and take the statistics.
+pub fn run_model<M: GearModel>(
+    mut m: M,
+    s: &DynamicsSettings,
+    notes: Vec<String>,
+    warnings: Vec<String>,
+) -> Result<SimulateOutcome> {
+    let t0 = std::time::Instant::now();
+    let (record, counters) = sim::run_record(&mut m, &s.run)?;
+    let wall = t0.elapsed().as_secs_f64();
+    outcome(
+        &m,
+        s.run.method.name(),
+        counters,
+        wall,
+        record,
+        s,
+        notes,
+        warnings,
+    )
+}
+
+#[allow(clippy::too_many_arguments)]
+fn outcome<M: GearModel>(
+    m: &M,
+    integrator: &str,
+    counters: Counters,
+    wall_time_s: f64,
+    record: Record,
+    s: &DynamicsSettings,
+    notes: Vec<String>,
+    warnings: Vec<String>,
+) -> Result<SimulateOutcome> {
+    let r = &record;
+    let run = &s.run;
+    let b = m.half_backlash();
+    let f_m = 1.0 / m.mesh_period();
+    let fmax = r.force[0]
+        .iter()
+        .chain(r.force[1].iter())
+        .cloned()
+        .fold(f64::NEG_INFINITY, f64::max);
+    let (loss1, back1) = an::contact_fractions(&r.delta[0], b);
+    let (loss2, back2) = an::contact_fractions(&r.delta[1], b);
+    let fs = run.samples_per_period as f64 * f_m;
+    let spec = an::spectrum(&r.mesh_acceleration, fs)?;
+    let spec_z = an::spectrum(&r.axial_acceleration, fs)?;
+    let dim = m.dim();
+    let pts = &r.poincare_states;
+    // The last 50 kept cycles decide periodicity (the earlier ones may still
+    // carry the slow torsional-support transient).
+    let tail_rows = (pts.len() / dim).min(50);
+    let tail = &pts[pts.len() - tail_rows * dim..];
+    let period = an::detect_period(tail, dim, 8, s.steady_state_tolerance).unwrap_or(0);
+    let change = an::cycle_to_cycle_change(tail, dim);
+    let nominal = m.nominal_mesh_force();
+    let summary = SimulateSummary {
+        model: m.name().to_string(),
+        integrator: integrator.to_string(),
+        steps: counters.steps,
+        rhs_evaluations: counters.rhs_evaluations,
+        wall_time_s,
+        mesh_frequency_hz: f_m,
+        rms_mesh_acceleration_m_s2: an::rms(&r.mesh_acceleration),
+        rms_axial_acceleration_m_s2: an::rms(&r.axial_acceleration),
+        max_dynamic_mesh_force_n: fmax,
+        dynamic_factor: an::dynamic_factor(&[fmax], nominal),
+        contact_loss_fraction: 0.5 * (loss1 + loss2),
+        back_side_contact_fraction: 0.5 * (back1 + back2),
+        peak_to_peak_mesh_acceleration_m_s2: an::peak_to_peak(&r.mesh_acceleration),
+        peak_to_peak_axial_acceleration_m_s2: an::peak_to_peak(&r.axial_acceleration),
+        mean_dynamic_mesh_force_n: 0.5 * (an::mean(&r.force[0]) + an::mean(&r.force[1])),
+        static_mesh_force_n: nominal,
+        dte_peak_to_peak_um: 1e6 * an::peak_to_peak(&r.delta[0]),
+        rms_pinion_axial_com_acceleration_m_s2: None,
+        rejected_steps: counters.rejected,
+        samples: r.time_s.len(),
+        discard_cycles: run.discard_cycles,
+        keep_cycles: run.keep_cycles,
+        steady_state_period_cycles: period,
+        cycle_to_cycle_change: change.is_finite().then_some(change),
+        mesh_harmonics: an::mesh_harmonics(&spec, f_m, 6)
+            .into_iter()
+            .map(|h| MeshHarmonic {
+                harmonic: h.harmonic,
+                frequency_hz: h.frequency_hz,
+                mesh_acceleration_amplitude_m_s2: h.amplitude,
+            })
+            .collect(),
+    };
+    let spp = run.samples_per_period as usize;
+    let poincare = PoincareSection {
+        time_s: an::poincare(&r.time_s, spp, 0),
+        delta_1_m: an::poincare(&r.delta[0], spp, 0),
+        delta_dot_1_m_s: an::poincare(&r.delta_dot[0], spp, 0),
+    };
+    let spectra = AccelerationSpectra {
+        frequency_hz: spec.frequency_hz,
+        mesh_acceleration_amplitude_m_s2: spec.amplitude,
+        axial_acceleration_amplitude_m_s2: spec_z.amplitude,
+    };
+    Ok(SimulateOutcome {
+        summary,
+        source: s.source.clone(),
+        settings: run.clone(),
+        half_backlash_m: b,
+        record,
+        spectra,
+        poincare,
+        notes,
+        warnings,
+    })
+}

@@ -1,0 +1,195 @@
+//! Text, CSV and SVG of a lumped simulation ([`SimulateOutcome`]):
+//! `time_series.csv`, `spectrum.csv`, `poincare.csv`, `summary.json`,
+//! `time_history.svg` (last 5 kept cycles), `spectrum.svg` (to 8.5 f_m),
+//! `phase_plane.svg` and `poincare.svg`.
+
+use crate::plot::LinePlot;
+use crate::{write_csv, write_json};
+use herringbone_core::{Error, Result};
+use herringbone_dynamics::SimulateOutcome;
+use std::path::Path;
+
+/// The human-readable summary.
+pub fn text(o: &SimulateOutcome) -> String {
+    let s = &o.summary;
+    let mut t = String::new();
+    t.push_str(&format!("herringbone simulate: {}\n", o.source));
+    t.push_str(&format!(
+        "  model {} , integrator {} : {} steps ({} rejected), {} RHS evaluations, {:.3} s\n",
+        s.model, s.integrator, s.steps, s.rejected_steps, s.rhs_evaluations, s.wall_time_s
+    ));
+    t.push_str(&format!(
+        "  mesh frequency {:.2} Hz; statistics over {} kept cycles after {} discarded\n",
+        s.mesh_frequency_hz, s.keep_cycles, s.discard_cycles
+    ));
+    t.push_str(&format!(
+        "  RMS circumferential mesh acceleration (left pair)  {:.4} m/s²  (peak-to-peak {:.4})\n",
+        s.rms_mesh_acceleration_m_s2, s.peak_to_peak_mesh_acceleration_m_s2
+    ));
+    t.push_str(&format!(
+        "  RMS pinion axial acceleration                       {:.4} m/s²  (peak-to-peak {:.4})\n",
+        s.rms_axial_acceleration_m_s2, s.peak_to_peak_axial_acceleration_m_s2
+    ));
+    if let Some(a) = s.rms_pinion_axial_com_acceleration_m_s2 {
+        t.push_str(&format!(
+            "  RMS pinion axial rigid-body acceleration (½(z̈_p1 + z̈_p2), from W₁ − W₂) {a:.4} m/s²\n"
+        ));
+    }
+    t.push_str(&format!(
+        "  dynamic mesh force: max {:.1} N, mean {:.1} N, static {:.1} N, dynamic factor {:.3}\n",
+        s.max_dynamic_mesh_force_n,
+        s.mean_dynamic_mesh_force_n,
+        s.static_mesh_force_n,
+        s.dynamic_factor
+    ));
+    t.push_str(&format!(
+        "  contact loss {:.2} % of the time, back-side contact {:.2} %, DTE peak-to-peak {:.3} µm\n",
+        100.0 * s.contact_loss_fraction,
+        100.0 * s.back_side_contact_fraction,
+        s.dte_peak_to_peak_um
+    ));
+    t.push_str(&match s.steady_state_period_cycles {
+        0 => "  steady state: the orbit does not repeat within 8 cycles (transient, quasi-periodic or chaotic)\n".to_string(),
+        k => format!("  steady state: period-{k} orbit (Poincaré points repeat every {k} mesh cycles)\n"),
+    });
+    let h: Vec<String> = s
+        .mesh_harmonics
+        .iter()
+        .map(|p| {
+            format!(
+                "{}×f_m {:.3}",
+                p.harmonic, p.mesh_acceleration_amplitude_m_s2
+            )
+        })
+        .collect();
+    t.push_str(&format!(
+        "  mesh-acceleration harmonics (m/s²): {}\n",
+        h.join(", ")
+    ));
+    for n in &o.notes {
+        t.push_str(&format!("  note: {n}\n"));
+    }
+    t
+}
+
+fn um(v: &[f64]) -> Vec<f64> {
+    v.iter().map(|x| x * 1e6).collect()
+}
+
+/// Write the CSV time series, spectrum, Poincaré points, `summary.json` and the
+/// SVG plots into `dir`.
+pub fn write(dir: &Path, o: &SimulateOutcome) -> Result<()> {
+    let r = &o.record;
+    let d1 = um(&r.delta[0]);
+    let d2 = um(&r.delta[1]);
+    write_csv(
+        &dir.join("time_series.csv"),
+        &[
+            "time_s",
+            "mesh_acceleration_m_s2",
+            "axial_acceleration_m_s2",
+            "delta_1_um",
+            "delta_2_um",
+            "delta_dot_1_m_s",
+            "mesh_force_1_n",
+            "mesh_force_2_n",
+            "mesh_stiffness_1_n_per_m",
+        ],
+        &[
+            &r.time_s,
+            &r.mesh_acceleration,
+            &r.axial_acceleration,
+            &d1,
+            &d2,
+            &r.delta_dot[0],
+            &r.force[0],
+            &r.force[1],
+            &r.stiffness,
+        ],
+    )?;
+    let sp = &o.spectra;
+    write_csv(
+        &dir.join("spectrum.csv"),
+        &[
+            "frequency_hz",
+            "mesh_acceleration_amplitude_m_s2",
+            "axial_acceleration_amplitude_m_s2",
+        ],
+        &[
+            &sp.frequency_hz,
+            &sp.mesh_acceleration_amplitude_m_s2,
+            &sp.axial_acceleration_amplitude_m_s2,
+        ],
+    )?;
+    let pd = um(&o.poincare.delta_1_m);
+    let pv = &o.poincare.delta_dot_1_m_s;
+    write_csv(
+        &dir.join("poincare.csv"),
+        &["time_s", "delta_1_um", "delta_dot_1_m_s"],
+        &[&o.poincare.time_s, &pd, pv],
+    )?;
+    let summary =
+        serde_json::to_value(&o.summary).map_err(|e| Error::io(dir.join("summary.json"), e))?;
+    write_json(&dir.join("summary.json"), &summary)?;
+
+    // Plots: the last 5 kept cycles of the time history, spectrum up to 8 f_m.
+    let f_m = o.summary.mesh_frequency_hz;
+    let spp = o.settings.samples_per_period as usize;
+    let n_last = (5 * spp).min(r.time_s.len());
+    let s0 = r.time_s.len() - n_last;
+    let tms: Vec<f64> = r.time_s[s0..].iter().map(|t| t * 1e3).collect();
+    let mut p = LinePlot::new(
+        "Circumferential mesh and pinion axial acceleration (last 5 mesh cycles)",
+        "time (ms)",
+        "acceleration (m/s²)",
+    );
+    p.line("mesh (left pair)", &tms, &r.mesh_acceleration[s0..]);
+    p.line("pinion axial", &tms, &r.axial_acceleration[s0..]);
+    p.write_svg(&dir.join("time_history.svg"))?;
+
+    let f_max = 8.5 * f_m;
+    let k_max = sp
+        .frequency_hz
+        .iter()
+        .position(|&f| f > f_max)
+        .unwrap_or(sp.frequency_hz.len());
+    let mut p = LinePlot::new(
+        "Spectrum of the mesh acceleration (Hann window)",
+        "frequency (Hz)",
+        "amplitude (m/s²)",
+    );
+    p.line(
+        "mesh (left pair)",
+        &sp.frequency_hz[..k_max],
+        &sp.mesh_acceleration_amplitude_m_s2[..k_max],
+    );
+    p.line(
+        "pinion axial",
+        &sp.frequency_hz[..k_max],
+        &sp.axial_acceleration_amplitude_m_s2[..k_max],
+    );
+    for h in 1..=8 {
+        p.marker_x(h as f64 * f_m, &format!("{h}×f_m"));
+    }
+    p.write_svg(&dir.join("spectrum.svg"))?;
+
+    let mut p = LinePlot::new(
+        "Phase plane of the left mesh (last 5 cycles)",
+        "Δ₁ (µm)",
+        "dΔ₁/dt (m/s)",
+    );
+    p.line("orbit", &d1[s0..], &r.delta_dot[0][s0..]);
+    let b = o.half_backlash_m * 1e6;
+    p.marker_x(b, "+b");
+    p.marker_x(-b, "−b");
+    p.write_svg(&dir.join("phase_plane.svg"))?;
+
+    let mut p = LinePlot::new(
+        "Poincaré section at the mesh period",
+        "Δ₁ (µm)",
+        "dΔ₁/dt (m/s)",
+    );
+    p.points("kept cycles", &pd, pv);
+    p.write_svg(&dir.join("poincare.svg"))?;
+    Ok(())
+}
