@@ -76,6 +76,9 @@ pub fn simulate(case: &Case) -> Result<SimulateOutcome> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use herringbone_dynamics::params::{right_on_common_phase, External};
+    use herringbone_dynamics::simulate::run_model;
+    use herringbone_dynamics::twelve::Model12;
 
     const CASE_330: &str = include_str!("../../../examples/paper000_contact_ratio_330.toml");
 
@@ -93,6 +96,19 @@ mod tests {
         }
     }
 
+    /// The upstream data of a case as the dynamics see them.
+    fn external(inputs: &Inputs) -> (External, MeshCycle) {
+        let (cycle, impact) = upstream(inputs, true).unwrap();
+        let up = Upstream {
+            cycle: cycle.as_ref(),
+            impact: impact.as_ref(),
+            stagger: inputs.stiffness.stagger,
+        };
+        let (ext, _) =
+            External::from_upstream(inputs.pair.as_ref(), &up, &inputs.dynamics).unwrap();
+        (ext, cycle.unwrap())
+    }
+
     fn rms(v: &[f64]) -> f64 {
         (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt()
     }
@@ -100,9 +116,8 @@ mod tests {
     #[test]
     fn misaligned_right_half_gives_different_half_forces() {
         let c = case("[stiffness.right]\nlead_slope_deviation_um = 8.0\n");
-        let dc = dcase::read(&c.text, &c.file).unwrap();
-        let pair = herringbone_geometry::from_case(&c.text, &c.file).unwrap();
-        let (ext, _) = external(&c, &dc, Some(&pair)).unwrap();
+        let inputs = Inputs::from_case(&c).unwrap();
+        let (ext, _) = external(&inputs);
         let (l, r) = (
             ext.stiffness.as_ref().unwrap(),
             ext.stiffness_right.as_ref().unwrap(),
@@ -112,7 +127,7 @@ mod tests {
         // face markedly: the tables must differ by more than 1 % RMS.
         assert!(diff > 0.01 * rms(l), "tables differ by {diff}");
         assert_ne!(ext.impact, ext.impact_right);
-        let out = simulate(&c).unwrap();
+        let out = simulate_inputs(&inputs).unwrap();
         let f = &out.record.force;
         let d = rms(&f[0]
             .iter()
@@ -128,14 +143,13 @@ mod tests {
     #[test]
     fn identical_halves_give_the_single_table_result() {
         let c = case("");
-        let dc = dcase::read(&c.text, &c.file).unwrap();
-        let pair = herringbone_geometry::from_case(&c.text, &c.file).unwrap();
-        let (ext, _) = external(&c, &dc, Some(&pair)).unwrap();
+        let inputs = Inputs::from_case(&c).unwrap();
+        let (ext, _) = external(&inputs);
         // Both halves alike: the LTCA computes the same numbers for each.
         assert_eq!(ext.stiffness, ext.stiffness_right);
         assert_eq!(ext.impact, ext.impact_right);
         assert_eq!(ext.stagger, Some(0.0));
-        let out = simulate(&c).unwrap();
+        let out = simulate_inputs(&inputs).unwrap();
         // The same model fed only the left half's data (the previous pipeline).
         let left_only = External {
             stiffness_right: None,
@@ -143,14 +157,18 @@ mod tests {
             stagger: None,
             ..ext.clone()
         };
-        let p = dc.params12(Some(&pair), &left_only).unwrap();
+        let p = inputs
+            .dynamics
+            .params12(inputs.pair.as_ref(), &left_only)
+            .unwrap();
         assert!(p.k_table_right.is_empty() && p.impact_right.is_none());
-        let old = run_model(Model12::new(p).unwrap(), &dc, vec![], vec![]).unwrap();
+        let old = run_model(Model12::new(p).unwrap(), &inputs.dynamics, vec![], vec![]).unwrap();
         // Bitwise: the right half's excitation is the same numbers either way.
         assert_eq!(out.record.force, old.record.force);
         // (The pipeline adds the pinion's rigid-body axial acceleration, 0 here.)
         let mut want = old.summary.clone();
         want.rms_pinion_axial_com_acceleration_m_s2 = Some(0.0);
+        want.wall_time_s = out.summary.wall_time_s;
         assert_eq!(out.summary, want);
         // And the halves stay equal.
         assert_eq!(out.record.force[0], out.record.force[1]);
@@ -161,9 +179,8 @@ mod tests {
         // Stagger 0.25 = 8 of 32 LTCA positions: the right half's own-phase table
         // is the left's exactly (identical halves), and the model's stagger is 0.25.
         let c = case("stagger = 0.25\n");
-        let dc = dcase::read(&c.text, &c.file).unwrap();
-        let pair = herringbone_geometry::from_case(&c.text, &c.file).unwrap();
-        let (ext, _) = external(&c, &dc, Some(&pair)).unwrap();
+        let inputs = Inputs::from_case(&c).unwrap();
+        let (ext, cycle) = external(&inputs);
         assert_eq!(ext.stagger, Some(0.25));
         let (l, r) = (
             ext.stiffness.as_ref().unwrap(),
@@ -173,10 +190,9 @@ mod tests {
             // Rounding of k/n + 0.25 in the phase shift only.
             assert!((a - b).abs() < 1e-9 * a, "{a} vs {b}");
         }
-        let p = dc.params12(Some(&pair), &ext).unwrap();
+        let p = inputs.dynamics.params12(inputs.pair.as_ref(), &ext).unwrap();
         assert_eq!(p.stagger, 0.25);
         // Common-phase view of the right half = the LTCA's right column.
-        let (_, _, cycle) = herringbone_contact::run_case(&c.text, &c.file).unwrap();
         let common = right_on_common_phase(&p);
         let n = common.len();
         for k in 0..32 {
@@ -195,5 +211,22 @@ mod tests {
         };
         let e = simulate(&c2).unwrap_err().to_string();
         assert!(e.contains("model.stagger_fraction"), "{e}");
+    }
+
+    #[test]
+    fn modal_with_ltca_stiffness_uses_the_ltca_mean() {
+        let c = case("");
+        let inputs = Inputs::from_case(&c).unwrap();
+        let (_, cycle) = external(&inputs);
+        let o = lumped_modal_inputs(&inputs).unwrap();
+        assert_eq!(o.summary.natural_frequencies_hz.len(), 12);
+        // Linearised at the mean of the LTCA's left-half table (resampled).
+        let k = cycle.halves[0].mean_stiffness;
+        assert!(
+            (o.mean_mesh_stiffness_n_per_m / k - 1.0).abs() < 1e-2,
+            "{} vs {k}",
+            o.mean_mesh_stiffness_n_per_m
+        );
+        assert!(o.notes.iter().any(|n| n.contains("from the LTCA")));
     }
 }
