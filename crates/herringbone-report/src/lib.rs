@@ -10,6 +10,8 @@ pub mod geometry;
 pub mod impact;
 pub mod plot;
 pub mod stiffness;
+pub mod lumped_modal;
+pub mod simulate;
 
 use herringbone_core::{Error, Result};
 use std::io::Write;

@@ -56,6 +56,10 @@ pub enum Outcome {
     /// `impact`.
     Impact(Box<herringbone_impact::ImpactOutcome>),
     // ---- variants: lumped simulate, lumped modal (helper B) ----
+    /// `simulate` of a lumped model (12-DOF, 6-DOF, torsional).
+    Simulate(herringbone_dynamics::SimulateOutcome),
+    /// `modal` of a lumped model.
+    LumpedModal(herringbone_dynamics::LumpedModalOutcome),
     // ---- variants: multibody start-up, sweep (helper C) ----
     // ---- variants: structure modal, response (helper D) ----
 }
@@ -118,12 +122,26 @@ pub fn run_with(inputs: &Inputs, analysis: &Analysis, progress: Progress) -> Res
                 )?,
             )))
         }
+        // lumped simulate, lumped modal (helper B)
+        Analysis::Simulate if inputs.multibody.is_none() => {
+            crate::pipeline::simulate_inputs(inputs).map(Outcome::Simulate)
+        }
+        Analysis::Modal if !has_structure(inputs) => {
+            crate::pipeline::lumped_modal_inputs(inputs).map(Outcome::LumpedModal)
+        }
         other => Err(Error::input(
             "<command>",
             format!("{other:?}"),
             "not available in this build",
         )),
     }
+}
+
+/// True if `modal` of this case is the structure's (`[[shaft]]`/`[housing]`).
+fn has_structure(inputs: &Inputs) -> bool {
+    ["shaft", "housing"]
+        .iter()
+        .any(|s| inputs.case.has_section(s).unwrap_or(false))
 }
 
 impl Outcome {
@@ -136,6 +154,8 @@ impl Outcome {
             Outcome::Geometry(o) => json(serde_json::to_value(&o.summary)),
             Outcome::Stiffness(o) => json(serde_json::to_value(&o.summary)),
             Outcome::Impact(o) => json(serde_json::to_value(&o.summary)),
+            Outcome::Simulate(o) => o.to_json(),
+            Outcome::LumpedModal(o) => to_value(&o.summary),
         };
         let mut v = v?;
         if let serde_json::Value::Object(m) = &mut v {
@@ -151,6 +171,8 @@ impl Outcome {
             Outcome::Geometry(o) => herringbone_report::geometry::text(o),
             Outcome::Stiffness(o) => herringbone_report::stiffness::text(o),
             Outcome::Impact(o) => herringbone_report::impact::text(o),
+            Outcome::Simulate(o) => herringbone_report::simulate::text(o),
+            Outcome::LumpedModal(o) => herringbone_report::lumped_modal::text(o),
         }
     }
 
@@ -160,6 +182,8 @@ impl Outcome {
             Outcome::Geometry(o) => herringbone_report::geometry::write(dir, o),
             Outcome::Stiffness(o) => herringbone_report::stiffness::write(dir, o),
             Outcome::Impact(o) => herringbone_report::impact::write(dir, o),
+            Outcome::Simulate(o) => herringbone_report::simulate::write(dir, o),
+            Outcome::LumpedModal(o) => herringbone_report::lumped_modal::write(dir, o),
         }
     }
 
@@ -168,6 +192,13 @@ impl Outcome {
         match self {
             // The pair's warnings are the inputs' (`Inputs::warnings`).
             Outcome::Geometry(_) | Outcome::Stiffness(_) | Outcome::Impact(_) => Vec::new(),
+            Outcome::Simulate(o) => o.warnings.clone(),
+            Outcome::LumpedModal(o) => o.warnings.clone(),
         }
     }
+}
+
+/// Serialise a summary.
+fn to_value<T: Serialize>(v: &T) -> Result<serde_json::Value> {
+    serde_json::to_value(v).map_err(|e| Error::io("<summary>", e))
 }
