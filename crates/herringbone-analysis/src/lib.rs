@@ -4,9 +4,34 @@
 //! quantities derived from a mesh deflection/force history (dynamic factor,
 //! contact-loss and back-side-contact fractions).
 //!
-//! Spectra: a Hann window w_n = sin²(πn/N) and a real FFT (realfft); the
-//! single-sided amplitude of a component is `2 |X_k| / Σ w_n` (the coherent gain
-//! of the window is divided out), so a sine of amplitude A reads A at its bin.
+//! # Spectra
+//!
+//! [`spectrum`] is the one amplitude spectrum of herringbone (the lumped
+//! simulation, the multibody start-up and the structural response all use it).
+//! For N samples x_n at rate f_s:
+//!
+//! 1. the mean x̄ is removed (a constant offset would otherwise leak into bin 1
+//!    through the window's side lobe);
+//! 2. the periodic Hann window w_n = sin²(πn/N) = ½ (1 − cos 2πn/N),
+//!    n = 0 … N − 1 (the DFT-even form: its coherent gain Σ w_n = N/2 exactly,
+//!    and a bin-centred sine leaks into its two neighbours only);
+//! 3. the real DFT X_k = Σ_n (x_n − x̄) w_n e^{−2πikn/N}, k = 0 … ⌊N/2⌋, at the
+//!    frequencies f_k = k f_s / N;
+//! 4. the one-sided amplitude, corrected by the window's coherent gain:
+//!
+//!    A_k = c_k |X_k| / Σ_n w_n,  c_k = 1 for k = 0 and, for even N,
+//!    k = N/2 (DC and Nyquist have no negative-frequency twin), c_k = 2
+//!    otherwise.
+//!
+//! So x_n = a cos(2π k₀ n/N + φ) with 0 < k₀ < N/2 reads exactly a at bin k₀
+//! (and a/2 at k₀ ± 1, the Hann main lobe, for 1 < k₀ < N/2 − 1; for odd N
+//! the last bin k₀ = (N − 1)/2 is not exact: its mirror image leaks into it); a
+//! (−1)ⁿ at Nyquist reads a at k = N/2; the DC bin reads the window-weighted
+//! mean of x − x̄, which is 0 for a constant signal or any sum of bin-centred
+//! sines above bin 1. Off-bin tones lose up to
+//! 15 % (Hann scalloping); [`mesh_harmonics`] therefore takes the largest
+//! amplitude within ±2 bins. Tested against exact values in this module's
+//! tests.
 
 use herringbone_core::{Error, Result};
 
@@ -52,15 +77,26 @@ pub struct Spectrum {
     pub amplitude: Vec<f64>,
 }
 
-/// Hann-windowed amplitude spectrum of `x` sampled at `fs` Hz (mean removed, so
-/// the DC bin shows the remaining offset only through leakage).
+/// The amplitude spectrum of `x` sampled at `fs` Hz: mean removed, periodic
+/// Hann window, one-sided and amplitude-corrected (the definition is in the
+/// [module docs](crate#spectra)). Needs at least 4 samples and a finite
+/// `fs > 0` (input errors that say so; the caller knows which case keys set
+/// the record's length and rate).
 pub fn spectrum(x: &[f64], fs: f64) -> Result<Spectrum> {
     let n = x.len();
     if n < 4 {
-        return Err(Error::input("spectrum", n, "needs at least 4 samples"));
+        return Err(Error::input(
+            "number of samples of the spectrum",
+            n,
+            "must be at least 4: the record is too short (a lumped simulation keeps run.keep_cycles × run.samples_per_period samples)",
+        ));
     }
     if !(fs.is_finite() && fs > 0.0) {
-        return Err(Error::input("spectrum.sample_rate_hz", fs, "must be > 0"));
+        return Err(Error::input(
+            "sample rate of the spectrum (Hz)",
+            fs,
+            "must be finite and > 0",
+        ));
     }
     let m = mean(x);
     let mut planner = realfft::RealFftPlanner::<f64>::new();
@@ -288,6 +324,85 @@ mod tests {
         assert!((h[1].amplitude - 0.5).abs() < 1e-9, "{:?}", h[1]);
         assert!(h[2].amplitude < 1e-9);
         assert_eq!(h[1].label, "2×f_m");
+    }
+
+    /// Exact values of the definition (module docs): a cosine on every kind of
+    /// bin, DC, Nyquist, odd N.
+    #[test]
+    fn spectrum_definition_exact_at_bins_dc_and_nyquist() {
+        let n = 64;
+        let fs = 1000.0;
+        let tone = |a: f64, k: f64, phi: f64| -> Vec<f64> {
+            (0..n)
+                .map(|i| a * (2.0 * PI * k * i as f64 / n as f64 + phi).cos())
+                .collect()
+        };
+        // A sine of known amplitude on interior bins, including the first and
+        // the last before Nyquist: exactly A there.
+        for k0 in [1usize, 2, 5, 30, 31] {
+            let s = spectrum(&tone(3.5, k0 as f64, 0.7), fs).unwrap();
+            assert_eq!(s.amplitude.len(), n / 2 + 1);
+            assert!((s.frequency_hz[k0] - k0 as f64 * fs / n as f64).abs() < 1e-12);
+            assert!(
+                (s.amplitude[k0] - 3.5).abs() < 1e-12,
+                "k0 {k0}: {}",
+                s.amplitude[k0]
+            );
+        }
+        // Away from DC and Nyquist the whole line is A/2, A, A/2 (the Hann main
+        // lobe) and 0 elsewhere.
+        for k0 in [2usize, 5, 30] {
+            let s = spectrum(&tone(3.5, k0 as f64, 0.7), fs).unwrap();
+            for (k, a) in s.amplitude.iter().enumerate() {
+                let want = match k.abs_diff(k0) {
+                    0 => 3.5,
+                    1 => 1.75,
+                    _ => 0.0,
+                };
+                assert!((a - want).abs() < 1e-12, "k0 {k0} bin {k}: {a} vs {want}");
+            }
+        }
+        // Nyquist: a (−1)^n reads a at N/2 (not doubled).
+        let s = spectrum(&tone(2.0, (n / 2) as f64, 0.0), fs).unwrap();
+        assert!(
+            (s.amplitude[n / 2] - 2.0).abs() < 1e-12,
+            "{}",
+            s.amplitude[n / 2]
+        );
+        assert!((s.frequency_hz[n / 2] - fs / 2.0).abs() < 1e-12);
+        // DC: the mean is removed, so a constant reads 0 everywhere, and an
+        // offset does not change a tone's bins.
+        let s = spectrum(&vec![4.25; n], fs).unwrap();
+        assert!(
+            s.amplitude.iter().all(|a| a.abs() < 1e-12),
+            "{:?}",
+            s.amplitude
+        );
+        let x: Vec<f64> = tone(1.5, 7.0, 0.2).iter().map(|v| v + 10.0).collect();
+        let s = spectrum(&x, fs).unwrap();
+        assert!(s.amplitude[0].abs() < 1e-12 && s.amplitude[1].abs() < 1e-12);
+        assert!((s.amplitude[7] - 1.5).abs() < 1e-12);
+        // Odd N has no Nyquist bin: every bin but DC is doubled.
+        let m = 63;
+        let x: Vec<f64> = (0..m)
+            .map(|i| (2.0 * PI * 20.0 * i as f64 / m as f64).sin())
+            .collect();
+        let s = spectrum(&x, fs).unwrap();
+        assert_eq!(s.amplitude.len(), 32);
+        assert!((s.amplitude[20] - 1.0).abs() < 1e-12, "{}", s.amplitude[20]);
+    }
+
+    #[test]
+    fn spectrum_errors_say_what_is_wrong() {
+        let e = spectrum(&[1.0, 2.0, 3.0], 10.0).unwrap_err();
+        assert!(e.is_input());
+        let m = e.to_string();
+        assert!(
+            m.contains("number of samples") && m.contains("at least 4"),
+            "{m}"
+        );
+        let e = spectrum(&[0.0; 8], f64::NAN).unwrap_err();
+        assert!(e.to_string().contains("sample rate"), "{e}");
     }
 
     #[test]

@@ -13,8 +13,8 @@
 
 use herringbone_core::{check, Error, Result};
 use herringbone_ode::bdf::{Bdf, BdfOptions};
-use herringbone_ode::rk::{dp54_sampled_with_derivative, Dp54, Dp54Options, Rk4};
-use herringbone_ode::OdeSystem;
+use herringbone_ode::rk::{Dp54, Rk4};
+use herringbone_ode::{Integrator, OdeSystem, SampleGrid, StepControl};
 
 /// Deflections, velocities, forces and stiffness of both meshes (index 0: left
 /// half, 1: right; single-mesh models repeat the one mesh).
@@ -157,6 +157,13 @@ impl RunSettings {
                 }
             }
             Method::Dp54 { rtol, atol } | Method::Bdf { rtol, atol } => {
+                if self.locate_switching && matches!(self.method, Method::Bdf { .. }) {
+                    return Err(Error::input(
+                        "run.locate_switching",
+                        true,
+                        "is not available with run.method = \"bdf\" (BDF does not land steps on switching instants): use run.method = \"dp54\" or \"rk4\", or run.locate_switching = false",
+                    ));
+                }
                 check("run.rtol", *rtol).in_open(0.0, 1.0)?;
                 match atol {
                     Atol::Scale(s) => {
@@ -276,7 +283,9 @@ impl<M: GearModel + ?Sized> Sink<M> for Record {
     }
 }
 
-/// Integrate `model` with `settings`, feeding the kept samples to `sink`.
+/// Integrate `model` with `settings`, feeding the kept samples to `sink`. The
+/// methods differ only in how they are built; the run is one loop for all
+/// ([`herringbone_ode::Integrator::run_sampled`] in [`drive`]).
 pub fn run_with<M: GearModel, K: Sink<M>>(
     model: &mut M,
     settings: &RunSettings,
@@ -284,116 +293,64 @@ pub fn run_with<M: GearModel, K: Sink<M>>(
 ) -> Result<Counters> {
     settings.validate()?;
     let n = model.dim();
-    let tm = model.mesh_period();
-    let spp = settings.samples_per_period as u64;
-    let nd = settings.discard_cycles as u64;
-    let nk = settings.keep_cycles as u64;
-    let mut y = vec![0.0; n];
-    model.initial_state(&mut y)?;
+    let grid = SampleGrid {
+        period: model.mesh_period(),
+        per_period: settings.samples_per_period as u64,
+        skip_periods: settings.discard_cycles as u64,
+        periods: settings.keep_cycles as u64,
+    };
+    let mut y0 = vec![0.0; n];
+    model.initial_state(&mut y0)?;
+    // Tolerances and switching location of the adaptive methods, keys of `[run]`.
+    let step = |model: &M, rtol: f64, atol: &Atol, base: StepControl| StepControl {
+        rtol,
+        atol: match atol {
+            Atol::Scale(s) => model.default_atol(*s),
+            Atol::PerState(v) => v.clone(),
+        },
+        locate_switching: settings.locate_switching,
+        ..base
+    };
     match &settings.method {
         Method::Rk4 { steps_per_period } => {
-            let n_per = *steps_per_period as u64;
-            let stride = n_per / spp;
-            let h = tm / n_per as f64;
-            let n_steps = (nd + nk) * n_per;
-            let first = nd * n_per;
-            let mut rk = Rk4::new(n);
+            let mut rk = Rk4::new(n).with_steps_per_period(*steps_per_period as u64);
             rk.set_locate_switching(settings.locate_switching);
-            // Samples fall on every `stride`-th step start from `first` on: a
-            // running target instead of a division per step.
-            let (mut next, mut j) = (first, 0usize);
-            let st = rk.integrate(model, 0.0, h, n_steps, &mut y, |m, k, t, y, d| {
-                if k == next {
-                    sink.push(m, j, t, y, d);
-                    j += 1;
-                    next += stride;
-                }
-            })?;
-            Ok(Counters {
-                steps: st.steps,
-                rejected: 0,
-                rhs_evaluations: st.rhs_evaluations,
-            })
+            drive(&mut rk, model, &y0, &grid, sink)
         }
         Method::Dp54 { rtol, atol } => {
-            let atol = match atol {
-                Atol::Scale(s) => model.default_atol(*s),
-                Atol::PerState(v) => v.clone(),
-            };
-            let mut s = Dp54::new(
-                n,
-                Dp54Options {
-                    rtol: *rtol,
-                    atol,
-                    locate_switching: settings.locate_switching,
-                    ..Default::default()
-                },
-            )
-            .map_err(|e| e.in_section("run"))?;
-            let j0 = nd * spp;
-            let j1 = (nd + nk) * spp;
-            let dts = tm / spp as f64;
-            let t_end = (nd + nk) as f64 * tm;
-            let mut j = 0usize;
-            let y0 = y.clone();
-            let st = dp54_sampled_with_derivative(
-                &mut s,
-                model,
-                0.0,
-                &y0,
-                t_end,
-                (j0..j1).map(|j| j as f64 * dts),
-                |m, ts, ys, dydt| {
-                    // The samples arrive in order, once each.
-                    sink.push(m, j, ts, ys, dydt);
-                    j += 1;
-                },
-            )?;
-            Ok(Counters {
-                steps: st.attempted(),
-                rejected: st.rejected,
-                rhs_evaluations: st.rhs_evaluations,
-            })
+            let opts = step(model, *rtol, atol, StepControl::default());
+            let mut s = Dp54::new(n, opts).map_err(|e| e.in_section("run"))?;
+            drive(&mut s, model, &y0, &grid, sink)
         }
         Method::Bdf { rtol, atol } => {
-            let atol = match atol {
-                Atol::Scale(s) => model.default_atol(*s),
-                Atol::PerState(v) => v.clone(),
+            let base = BdfOptions::default();
+            let opts = BdfOptions {
+                step: step(model, *rtol, atol, base.step.clone()),
+                ..base
             };
-            let mut s = Bdf::new(
-                n,
-                BdfOptions {
-                    rtol: *rtol,
-                    atol,
-                    ..Default::default()
-                },
-            )
-            .map_err(|e| e.in_section("run"))?;
-            let j0 = nd * spp;
-            let j1 = (nd + nk) * spp;
-            let dts = tm / spp as f64;
-            let t_out: Vec<f64> = (j0..j1).map(|j| j as f64 * dts).collect();
-            let mut dydt = vec![0.0; n];
-            let y0 = y.clone();
-            // The sink borrows the model while the integrator holds it mutably:
-            // collect the kept samples' states, then evaluate f and push them.
-            let mut states = Vec::with_capacity(t_out.len() * n);
-            let st = s.integrate(model, 0.0, &y0, &t_out, |_, ys| {
-                states.extend_from_slice(ys);
-                Ok(())
-            })?;
-            for (k, ys) in states.chunks_exact(n).enumerate() {
-                let ts = t_out[k];
-                model.rhs(ts, ys, &mut dydt);
-                sink.push(model, k, ts, ys, &dydt);
-            }
-            Ok(Counters {
-                steps: st.steps + st.error_rejections + st.newton_failures,
-                rejected: st.error_rejections + st.newton_failures,
-                rhs_evaluations: st.rhs_evaluations + t_out.len() as u64,
-            })
+            let mut s = Bdf::new(n, opts).map_err(|e| e.in_section("run"))?;
+            drive(&mut s, model, &y0, &grid, sink)
         }
     }
+}
+
+/// The one integration loop: `integrator` over the kept samples of `grid`,
+/// each handed to `sink` with the method's own derivative.
+fn drive<I: Integrator, M: GearModel, K: Sink<M>>(
+    integrator: &mut I,
+    model: &mut M,
+    y0: &[f64],
+    grid: &SampleGrid,
+    sink: &mut K,
+) -> Result<Counters> {
+    let w = integrator.run_sampled(model, y0, grid, |m, j, t, y, dydt| {
+        sink.push(m, j, t, y, dydt)
+    })?;
+    Ok(Counters {
+        steps: w.steps,
+        rejected: w.rejected,
+        rhs_evaluations: w.rhs_evaluations,
+    })
 }
 
 /// RMS of the two output accelerations (the benchmark's result).

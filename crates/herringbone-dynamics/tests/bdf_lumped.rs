@@ -99,3 +99,42 @@ fn bdf_takes_far_fewer_steps_than_dp54_on_stiff_bearings() {
         dp.rms_mesh_acceleration
     );
 }
+
+#[test]
+fn bdf_rejects_switching_location_naming_both_keys() {
+    // BDF does not land steps on switching instants: asking for it is an input
+    // error (not silently ignored), at case reading and at run time.
+    let mut s = settings(Method::Bdf {
+        rtol: 1e-6,
+        atol: Atol::Scale(1e-12),
+    });
+    s.locate_switching = true;
+    let e = run_rms(&mut Model12::new(bench_params()).unwrap(), &s).unwrap_err();
+    let m = e.to_string();
+    assert!(
+        e.is_input() && m.starts_with("run.locate_switching = true") && m.contains("run.method"),
+        "{m}"
+    );
+    let text = include_str!("../../../examples/bench_12dof_lumped.toml").replace(
+        "method = \"dp54\"",
+        "method = \"bdf\"\nlocate_switching = true",
+    );
+    let e = herringbone_dynamics::case::read(&text, "bdf_located.toml").unwrap_err();
+    assert!(e.to_string().contains("run.locate_switching"), "{e}");
+    // The explicit methods accept it.
+    for method in [
+        Method::Rk4 {
+            steps_per_period: 100,
+        },
+        Method::Dp54 {
+            rtol: 1e-6,
+            atol: Atol::Scale(1e-12),
+        },
+    ] {
+        let s = RunSettings {
+            locate_switching: true,
+            ..settings(method)
+        };
+        s.validate().unwrap();
+    }
+}

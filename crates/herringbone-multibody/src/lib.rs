@@ -21,6 +21,7 @@ use config::{Drive, MultibodyConfig, Support};
 use herringbone_core::{Error, Result};
 use herringbone_geometry::GearPair;
 use herringbone_ode::bdf::{Bdf, BdfOptions, BdfStats};
+use herringbone_ode::StepControl;
 use mesh::{HalfForces, MeshGeometry, ToothContact};
 use model::Model;
 use post::Spectrum;
@@ -187,13 +188,16 @@ pub fn setup(text: &str, file: &str) -> Result<Setup> {
     };
     let v_ref = w_ref * geom.pinion_base_radius;
     let options = BdfOptions {
-        rtol: cfg.error,
-        atol: model.atol(cfg.error, v_ref, w_ref),
-        max_step: cfg.max_step,
-        first_step: Some((cfg.max_step * 0.01).min(1e-6)),
-        // A run that needs more than ~200 steps per output interval has lost its way
-        // (chattering contact); fail with the state instead of running for hours.
-        max_steps: 200 * cfg.output_steps as u64 + 100_000,
+        step: StepControl {
+            rtol: cfg.error,
+            atol: model.atol(cfg.error, v_ref, w_ref),
+            max_step: cfg.max_step,
+            first_step: Some((cfg.max_step * 0.01).min(1e-6)),
+            // A run that needs more than ~200 steps per output interval has lost its way
+            // (chattering contact); fail with the state instead of running for hours.
+            max_steps: 200 * cfg.output_steps as u64 + 100_000,
+            ..StepControl::default()
+        },
         ..Default::default()
     };
     Ok(Setup {

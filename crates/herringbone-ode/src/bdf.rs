@@ -29,7 +29,7 @@
 
 #![allow(clippy::needless_range_loop)] // index loops over states and matrix rows read as the formulas
 
-use crate::OdeSystem;
+use crate::{next_up, Integrator, OdeSystem, SampleGrid, StepControl, Work};
 use herringbone_core::{Error, Result};
 
 /// Highest BDF order (BDF-6 and above are not zero-stable).
@@ -38,19 +38,15 @@ const NEWTON_MAXITER: usize = 4;
 const MIN_FACTOR: f64 = 0.2;
 const MAX_FACTOR: f64 = 10.0;
 
-/// Options of [`Bdf`].
-#[derive(Debug, Clone)]
+/// Options of [`Bdf`]: the common [`StepControl`] and BDF's order limits.
+#[derive(Debug, Clone, PartialEq)]
 pub struct BdfOptions {
-    /// Relative tolerance.
-    pub rtol: f64,
-    /// Absolute tolerance per state (length 1 = the same for all).
-    pub atol: Vec<f64>,
-    /// Largest step (s); `f64::INFINITY` for none.
-    pub max_step: f64,
-    /// First step; `None` = Hairer–Wanner's automatic choice.
-    pub first_step: Option<f64>,
-    /// Give up after this many attempted steps.
-    pub max_steps: u64,
+    /// Tolerances and step limits (defaults here: rtol 1e-4, atol 1e-7, at most
+    /// 10⁷ steps). `step.locate_switching` must stay false: BDF does not land
+    /// steps on switching instants (its difference history would span the
+    /// instant, so landing alone gains nothing), and [`Bdf::new`] rejects it
+    /// rather than ignore it.
+    pub step: StepControl,
     /// Highest order used (1..=5); lower it to study a fixed-order method.
     pub max_order: usize,
     /// Lowest order the order selection may go down to once reached (1 = free).
@@ -60,11 +56,12 @@ pub struct BdfOptions {
 impl Default for BdfOptions {
     fn default() -> Self {
         BdfOptions {
-            rtol: 1e-4,
-            atol: vec![1e-7],
-            max_step: f64::INFINITY,
-            first_step: None,
-            max_steps: 10_000_000,
+            step: StepControl {
+                rtol: 1e-4,
+                atol: vec![1e-7],
+                max_steps: 10_000_000,
+                ..StepControl::default()
+            },
             max_order: MAX_ORDER,
             min_order: 1,
         }
@@ -120,6 +117,9 @@ pub struct Bdf {
     psi: Vec<f64>,
     scale: Vec<f64>,
     tmp: Vec<f64>,
+    /// State and derivative at a sample of [`Integrator::run_sampled`].
+    out_y: Vec<f64>,
+    out_f: Vec<f64>,
     gamma: [f64; MAX_ORDER + 2],
     alpha: [f64; MAX_ORDER + 2],
     error_const: [f64; MAX_ORDER + 2],
@@ -128,27 +128,22 @@ pub struct Bdf {
 impl Bdf {
     /// Workspace for a system of `dim` states.
     pub fn new(dim: usize, opts: BdfOptions) -> Result<Self> {
-        herringbone_core::check("bdf.rtol", opts.rtol).in_open(0.0, 1.0)?;
-        if opts.atol.len() != 1 && opts.atol.len() != dim {
+        let atol = opts.step.checked_atol(dim)?;
+        // BDF's own limits beyond the common ones: rtol < 1, atol > 0 (the
+        // finite-difference increment divides by rtol and scales with atol).
+        herringbone_core::check("rtol", opts.step.rtol).in_open(0.0, 1.0)?;
+        for &a in &atol {
+            herringbone_core::check("atol", a).positive()?;
+        }
+        herringbone_core::check("max_order", opts.max_order as f64)
+            .integer_in(1, MAX_ORDER as i64)?;
+        if opts.step.locate_switching {
             return Err(Error::input(
-                "bdf.atol",
-                format!("{} values", opts.atol.len()),
-                format!("must have 1 or {dim} values"),
+                "locate_switching",
+                true,
+                "is not available with BDF (it does not land steps on switching instants): use DP54 or RK4, or turn it off",
             ));
         }
-        for &a in &opts.atol {
-            herringbone_core::check("bdf.atol", a).positive()?;
-        }
-        herringbone_core::check("bdf.max_order", opts.max_order as f64)
-            .integer_in(1, MAX_ORDER as i64)?;
-        if opts.max_step.is_nan() || opts.max_step <= 0.0 {
-            return Err(Error::input("bdf.max_step", opts.max_step, "must be > 0"));
-        }
-        let atol = if opts.atol.len() == dim {
-            opts.atol.clone()
-        } else {
-            vec![opts.atol[0]; dim]
-        };
         let mut gamma = [0.0; MAX_ORDER + 2];
         for k in 1..MAX_ORDER + 2 {
             gamma[k] = gamma[k - 1] + 1.0 / k as f64;
@@ -187,6 +182,8 @@ impl Bdf {
             psi: z(),
             scale: z(),
             tmp: z(),
+            out_y: z(),
+            out_f: z(),
             gamma,
             alpha,
             error_const,
@@ -244,11 +241,11 @@ impl Bdf {
         if self.f.iter().any(|v| !v.is_finite()) {
             return Err(Error::solver(t0, y0, "f(t0, y0) is not finite"));
         }
-        let h0 = match self.opts.first_step {
+        let h0 = match self.opts.step.first_step {
             Some(h) => h,
             None => self.initial_step(sys, t0),
         };
-        self.h_abs = h0.min(self.opts.max_step);
+        self.h_abs = h0.min(self.opts.step.max_step);
         self.d.iter_mut().for_each(|v| *v = 0.0);
         for i in 0..n {
             self.d[i] = y0[i];
@@ -266,7 +263,7 @@ impl Bdf {
     fn initial_step<S: OdeSystem + ?Sized>(&mut self, sys: &mut S, t0: f64) -> f64 {
         let n = self.n;
         for i in 0..n {
-            self.scale[i] = self.atol[i] + self.opts.rtol * self.y[i].abs();
+            self.scale[i] = self.atol[i] + self.opts.step.rtol * self.y[i].abs();
         }
         let d0 = self.rms(&self.y, &self.scale);
         let d1 = self.rms(&self.f, &self.scale);
@@ -313,7 +310,7 @@ impl Bdf {
             let sq = f64::EPSILON.sqrt();
             for j in 0..n {
                 let yj = y[j];
-                let mut h = sq * yj.abs().max(self.atol[j] / self.opts.rtol);
+                let mut h = sq * yj.abs().max(self.atol[j] / self.opts.step.rtol);
                 let yh = yj + h;
                 h = yh - yj;
                 y[j] = yh;
@@ -467,7 +464,7 @@ impl Bdf {
     pub fn step<S: OdeSystem + ?Sized>(&mut self, sys: &mut S, t_bound: f64) -> Result<()> {
         let n = self.n;
         let t = self.t;
-        let max_step = self.opts.max_step;
+        let max_step = self.opts.step.max_step;
         let min_step = 10.0 * (next_up(t.abs()) - t.abs()).max(f64::MIN_POSITIVE);
         if self.h_abs > max_step {
             let f = max_step / self.h_abs;
@@ -485,12 +482,12 @@ impl Bdf {
         let mut current_jac = false;
         let (t_new, n_iter, error_norm) = loop {
             if self.stats.steps + self.stats.error_rejections + self.stats.newton_failures
-                >= self.opts.max_steps
+                >= self.opts.step.max_steps
             {
                 return Err(Error::solver(
                     t,
                     &self.y,
-                    format!("more than {} steps", self.opts.max_steps),
+                    format!("more than {} steps", self.opts.step.max_steps),
                 ));
             }
             if self.h_abs < min_step {
@@ -513,7 +510,7 @@ impl Bdf {
                     s += self.d[k * n + i];
                 }
                 self.y_pred[i] = s;
-                self.scale[i] = self.atol[i] + self.opts.rtol * s.abs();
+                self.scale[i] = self.atol[i] + self.opts.step.rtol * s.abs();
             }
             let a_k = self.alpha[order];
             for i in 0..n {
@@ -527,8 +524,8 @@ impl Bdf {
             if c != self.lu_c {
                 self.lu_valid = false;
             }
-            let newton_tol =
-                (10.0 * f64::EPSILON / self.opts.rtol).max(0.03f64.min(self.opts.rtol.sqrt()));
+            let newton_tol = (10.0 * f64::EPSILON / self.opts.step.rtol)
+                .max(0.03f64.min(self.opts.step.rtol.sqrt()));
             let mut converged;
             let mut iters;
             loop {
@@ -562,7 +559,7 @@ impl Bdf {
                 continue;
             }
             for i in 0..n {
-                self.scale[i] = self.atol[i] + self.opts.rtol * self.y_new[i].abs();
+                self.scale[i] = self.atol[i] + self.opts.step.rtol * self.y_new[i].abs();
                 self.tmp[i] = self.error_const[order] * self.dsum[i];
             }
             let err = self.rms(&self.tmp, &self.scale);
@@ -754,20 +751,87 @@ impl Bdf {
     }
 }
 
-fn next_up(x: f64) -> f64 {
-    if x.is_nan() || x == f64::INFINITY {
-        return x;
+impl Integrator for Bdf {
+    fn name(&self) -> &'static str {
+        "bdf"
     }
-    if x == 0.0 {
-        return f64::from_bits(1);
+
+    /// Steps from t = 0 up to the last sample (not beyond: the last step is
+    /// clipped there), observing from the dense output (the step's end state
+    /// where a sample falls on it). The derivative at a sample is one plain
+    /// [`OdeSystem::rhs`] evaluation, not counted in [`Work::rhs_evaluations`]
+    /// (as for the other methods; [`BdfStats::rhs_evaluations`] does not count
+    /// it either).
+    fn run_sampled<S, F>(
+        &mut self,
+        sys: &mut S,
+        y0: &[f64],
+        grid: &SampleGrid,
+        mut observe: F,
+    ) -> Result<Work>
+    where
+        S: OdeSystem + ?Sized,
+        F: FnMut(&mut S, usize, f64, &[f64], &[f64]),
+    {
+        grid.check()?;
+        let t0 = 0.0;
+        self.init(sys, t0, y0)?;
+        let (first, count) = (grid.first(), grid.len());
+        let dt = grid.interval();
+        let time = |i: u64| (first + i) as f64 * dt;
+        if count > 0 {
+            let t_end = time(count - 1);
+            let mut ys = std::mem::take(&mut self.out_y);
+            let mut fs = std::mem::take(&mut self.out_f);
+            let mut idx = 0u64;
+            while idx < count && time(idx) <= t0 {
+                sys.rhs(time(idx), y0, &mut fs);
+                observe(sys, idx as usize, time(idx), y0, &fs);
+                idx += 1;
+            }
+            let mut r = Ok(());
+            while idx < count {
+                if let Err(e) = self.step(sys, t_end) {
+                    r = Err(e);
+                    break;
+                }
+                while idx < count && time(idx) <= self.t {
+                    let ts = time(idx);
+                    if ts == self.t {
+                        ys.copy_from_slice(&self.y);
+                    } else {
+                        self.dense(ts, &mut ys);
+                    }
+                    sys.rhs(ts, &ys, &mut fs);
+                    observe(sys, idx as usize, ts, &ys, &fs);
+                    idx += 1;
+                }
+            }
+            self.out_y = ys;
+            self.out_f = fs;
+            r?;
+        }
+        let st = self.stats;
+        Ok(Work {
+            steps: st.steps + st.error_rejections + st.newton_failures,
+            rejected: st.error_rejections + st.newton_failures,
+            rhs_evaluations: st.rhs_evaluations,
+            events: 0,
+        })
     }
-    let b = x.to_bits();
-    f64::from_bits(if x > 0.0 { b + 1 } else { b - 1 })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The default options with `rtol` and `atol`.
+    fn bdf_opts(rtol: f64, atol: Vec<f64>) -> BdfOptions {
+        let mut o = BdfOptions::default();
+        o.step.rtol = rtol;
+        o.step.atol = atol;
+        o
+    }
 
     struct Linear {
         lambda: f64,
@@ -784,11 +848,7 @@ mod tests {
     #[test]
     fn exponential_decay_to_tolerance() {
         let mut s = Linear { lambda: -1.0 };
-        let opts = BdfOptions {
-            rtol: 1e-6,
-            atol: vec![1e-10],
-            ..Default::default()
-        };
+        let opts = bdf_opts(1e-6, vec![1e-10]);
         let mut b = Bdf::new(1, opts).unwrap();
         let mut last = 0.0;
         b.integrate(&mut s, 0.0, &[1.0], &[0.5, 1.0, 2.0], |t, y| {
@@ -857,11 +917,7 @@ mod tests {
         // Reference (Hairer & Wanner, RADAU5 at tol 1e-12): y(40) =
         // (0.7158270687, 9.185534764e-6, 0.2841637457).
         let want = [0.715_827_068_7, 9.185_534_764e-6, 0.284_163_745_7];
-        let opts = BdfOptions {
-            rtol: 1e-6,
-            atol: vec![1e-8, 1e-12, 1e-8],
-            ..Default::default()
-        };
+        let opts = bdf_opts(1e-6, vec![1e-8, 1e-12, 1e-8]);
         let mut b = Bdf::new(3, opts).unwrap();
         let mut got = [0.0; 3];
         let st = b
@@ -897,11 +953,7 @@ mod tests {
             }
         }
         let want = [0.715_827_068_7, 9.185_534_764e-6, 0.284_163_745_7];
-        let opts = BdfOptions {
-            rtol: 1e-6,
-            atol: vec![1e-8, 1e-12, 1e-8],
-            ..Default::default()
-        };
+        let opts = bdf_opts(1e-6, vec![1e-8, 1e-12, 1e-8]);
         let mut b = Bdf::new(3, opts).unwrap();
         let mut got = [0.0; 3];
         b.integrate(
@@ -943,11 +995,7 @@ mod tests {
 
     #[test]
     fn stiff_linear_system_matches_closed_form_in_few_steps() {
-        let opts = BdfOptions {
-            rtol: 1e-6,
-            atol: vec![1e-9],
-            ..Default::default()
-        };
+        let opts = bdf_opts(1e-6, vec![1e-9]);
         let mut b = Bdf::new(2, opts).unwrap();
         let times: Vec<f64> = (1..=10).map(|i| i as f64).collect();
         let st = b
@@ -977,13 +1025,13 @@ mod tests {
             let mut errs = Vec::new();
             for &h in &[0.01, 0.005] {
                 let opts = BdfOptions {
-                    rtol: 0.5,
-                    atol: vec![0.5],
-                    first_step: Some(h),
-                    max_step: h,
+                    step: StepControl {
+                        first_step: Some(h),
+                        max_step: h,
+                        ..bdf_opts(0.5, vec![0.5]).step
+                    },
                     max_order: order,
                     min_order: order,
-                    ..Default::default()
                 };
                 let mut b = Bdf::new(1, opts).unwrap();
                 let mut y1 = 0.0;
@@ -1009,11 +1057,7 @@ mod tests {
         // Tolerance proportionality: tightening rtol by 100 cuts the error by ≳ 10.
         let mut errs = Vec::new();
         for rtol in [1e-4, 1e-6] {
-            let opts = BdfOptions {
-                rtol,
-                atol: vec![rtol * 1e-3],
-                ..Default::default()
-            };
+            let opts = bdf_opts(rtol, vec![rtol * 1e-3]);
             let mut b = Bdf::new(2, opts).unwrap();
             let mut e = 0.0f64;
             b.integrate(
@@ -1052,11 +1096,7 @@ mod tests {
         // O(ln μ/μ) term and the crossing detection on the output grid.
         let mu = 1000.0;
         let t_want = mu * (3.0 - 2.0 * 2f64.ln()) + 3.0 * 2.338 * mu.powf(-1.0 / 3.0);
-        let opts = BdfOptions {
-            rtol: 1e-6,
-            atol: vec![1e-8],
-            ..Default::default()
-        };
+        let opts = bdf_opts(1e-6, vec![1e-8]);
         let mut b = Bdf::new(2, opts).unwrap();
         let times: Vec<f64> = (0..=26_000).map(|i| i as f64 * 0.1).collect();
         let mut prev = 2.0;
@@ -1136,23 +1176,17 @@ mod tests {
 
     #[test]
     fn bad_options_are_input_errors() {
-        let e = Bdf::new(
-            2,
-            BdfOptions {
-                rtol: 0.0,
-                ..Default::default()
-            },
-        )
-        .unwrap_err();
-        assert!(e.is_input() && e.to_string().contains("bdf.rtol"));
-        let e = Bdf::new(
-            2,
-            BdfOptions {
-                atol: vec![1.0; 3],
-                ..Default::default()
-            },
-        )
-        .unwrap_err();
-        assert!(e.to_string().contains("bdf.atol"));
+        let e = Bdf::new(2, bdf_opts(0.0, vec![1e-7])).unwrap_err();
+        assert!(e.is_input() && e.to_string().starts_with("rtol = 0"), "{e}");
+        let e = Bdf::new(2, bdf_opts(1e-4, vec![1.0; 3])).unwrap_err();
+        assert!(e.is_input() && e.to_string().starts_with("atol = "), "{e}");
+        // Switching location is rejected, not ignored.
+        let mut opts = BdfOptions::default();
+        opts.step.locate_switching = true;
+        let e = Bdf::new(2, opts).unwrap_err();
+        assert!(
+            e.is_input() && e.to_string().starts_with("locate_switching = true"),
+            "{e}"
+        );
     }
 }

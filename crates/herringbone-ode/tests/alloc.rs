@@ -2,8 +2,9 @@
 //! shows that RK4 and DP54 — with dense-output sampling, and with switching
 //! location — allocate nothing once their workspaces exist.
 
+use herringbone_ode::bdf::{Bdf, BdfOptions};
 use herringbone_ode::rk::{dp54_sampled, Dp54, Dp54Options, Rk4};
-use herringbone_ode::OdeSystem;
+use herringbone_ode::{Integrator, OdeSystem, SampleGrid};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
@@ -157,4 +158,55 @@ fn stepping_allocates_nothing_after_setup() {
         assert!(st.accepted > 1000 && acc.is_finite(), "{st:?}");
         assert_eq!(st.events > 0, locate, "{st:?}");
     }
+}
+
+/// One run of `integrator` over 20 unit periods, 1000 samples each (the
+/// first run sizes the buffers; the second is counted).
+fn grid_run_allocations<I: Integrator>(integrator: &mut I) -> u64 {
+    let grid = SampleGrid {
+        period: 1.0,
+        per_period: 1000,
+        skip_periods: 2,
+        periods: 18,
+    };
+    let y0 = y0();
+    let mut acc = 0.0;
+    let run = |i: &mut I, acc: &mut f64| {
+        i.run_sampled(&mut DeadZoneChain, &y0, &grid, |_, _, _, y, d| {
+            *acc += y[3] * d[3]
+        })
+        .unwrap()
+    };
+    run(integrator, &mut acc);
+    let n = allocations(|| {
+        let w = run(integrator, &mut acc);
+        assert!(w.steps > 0 && w.rhs_evaluations > 0, "{w:?}");
+    });
+    assert!(acc.is_finite());
+    n
+}
+
+#[test]
+fn the_integrator_drivers_allocate_nothing_after_setup() {
+    for locate in [false, true] {
+        let mut rk = Rk4::new(2 * N).with_steps_per_period(2000);
+        rk.set_locate_switching(locate);
+        assert_eq!(grid_run_allocations(&mut rk), 0, "RK4 (locate {locate})");
+        let mut dp = Dp54::new(
+            2 * N,
+            Dp54Options {
+                rtol: 1e-8,
+                atol: vec![1e-10],
+                locate_switching: locate,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        assert_eq!(grid_run_allocations(&mut dp), 0, "DP54 (locate {locate})");
+    }
+    let mut opts = BdfOptions::default();
+    opts.step.rtol = 1e-6;
+    opts.step.atol = vec![1e-9];
+    let mut bdf = Bdf::new(2 * N, opts).unwrap();
+    assert_eq!(grid_run_allocations(&mut bdf), 0, "BDF");
 }

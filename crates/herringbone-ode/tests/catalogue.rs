@@ -2,8 +2,9 @@
 //! explicit method (in the manner of diffsol's test problems): convergence order,
 //! energy conservation, tolerance proportionality, dense output, and failures.
 
+use herringbone_ode::bdf::{Bdf, BdfOptions};
 use herringbone_ode::rk::{dp54_sampled, Dp54, Dp54Options, Rk4};
-use herringbone_ode::OdeSystem;
+use herringbone_ode::{Integrator, OdeSystem, SampleGrid};
 
 /// y' = cos(t) y, y(0) = 1: y = exp(sin t). Smooth, non-autonomous, nonlinear in t.
 struct ExpSin;
@@ -583,4 +584,86 @@ fn steps_land_on_time_events() {
             assert!(e_rk4 > 1e-7 && e_dp > 1e-7, "{e_rk4} {e_dp}");
         }
     }
+}
+
+/// Every method through the one driver: the samples are the grid's (times
+/// j T/m after the skipped periods, in order, once each), the state is the
+/// solution to the method's accuracy and the derivative is f at the state.
+fn check_grid_driver<I: Integrator>(integrator: &mut I, tol: f64) -> herringbone_ode::Work {
+    let w = 2.0;
+    let grid = SampleGrid {
+        period: std::f64::consts::PI,
+        per_period: 8,
+        skip_periods: 1,
+        periods: 3,
+    };
+    let mut seen = Vec::new();
+    let work = integrator
+        .run_sampled(
+            &mut Oscillator { w },
+            &[1.0, 0.0],
+            &grid,
+            |sys, j, t, y, d| {
+                let mut f = [0.0; 2];
+                sys.rhs(t, y, &mut f);
+                assert_eq!(d, &f[..], "derivative at sample {j}");
+                seen.push((j, t, y[0]));
+            },
+        )
+        .unwrap();
+    assert_eq!(seen.len() as u64, grid.len());
+    for (i, &(j, t, x)) in seen.iter().enumerate() {
+        assert_eq!(j, i);
+        assert_eq!(t, (8 + i) as f64 * (std::f64::consts::PI / 8.0));
+        assert!(
+            (x - (w * t).cos()).abs() < tol,
+            "{}: sample {j}: {x}",
+            integrator.name()
+        );
+    }
+    work
+}
+
+#[test]
+fn one_driver_samples_the_grid_with_every_method() {
+    let work = check_grid_driver(&mut Rk4::new(2).with_steps_per_period(800), 1e-8);
+    assert_eq!(
+        (work.steps, work.rejected, work.rhs_evaluations),
+        (3200, 0, 12800)
+    );
+    let mut dp = Dp54::new(
+        2,
+        Dp54Options {
+            rtol: 1e-10,
+            atol: vec![1e-12],
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let work = check_grid_driver(&mut dp, 1e-8);
+    assert_eq!(work.steps, dp.stats().attempted());
+    let mut opts = BdfOptions::default();
+    opts.step.rtol = 1e-9;
+    opts.step.atol = vec![1e-12];
+    let mut bdf = Bdf::new(2, opts).unwrap();
+    let work = check_grid_driver(&mut bdf, 1e-5);
+    let st = bdf.stats();
+    assert_eq!(work.rhs_evaluations, st.rhs_evaluations);
+    assert_eq!(work.rejected, st.error_rejections + st.newton_failures);
+    // RK4's step count must be a multiple of the samples per period.
+    let e = Rk4::new(2)
+        .with_steps_per_period(12)
+        .run_sampled(
+            &mut Oscillator { w: 1.0 },
+            &[1.0, 0.0],
+            &SampleGrid {
+                period: 1.0,
+                per_period: 8,
+                skip_periods: 0,
+                periods: 1,
+            },
+            |_, _, _, _, _| {},
+        )
+        .unwrap_err();
+    assert!(e.is_input() && e.to_string().contains("multiple"), "{e}");
 }
