@@ -116,6 +116,8 @@ impl StepControl {
 /// samples `t_j = j (T / m)` for `j = m n_skip … m (n_skip + n_keep) − 1`
 /// (computed so, not by accumulation), with the integration from t = 0 to the
 /// end of the last period, `(n_skip + n_keep) T` (../shared/bench/README.md).
+/// RK4 observes at its step starts instead, `k (T / p)` with `k = j p / m` for
+/// p steps per period: the same instants to rounding.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SampleGrid {
     /// The period T (s).

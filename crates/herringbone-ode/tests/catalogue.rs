@@ -614,7 +614,13 @@ fn check_grid_driver<I: Integrator>(integrator: &mut I, tol: f64) -> herringbone
     assert_eq!(seen.len() as u64, grid.len());
     for (i, &(j, t, x)) in seen.iter().enumerate() {
         assert_eq!(j, i);
-        assert_eq!(t, (8 + i) as f64 * (std::f64::consts::PI / 8.0));
+        // RK4's samples are its step starts, k (T/p): t_j to rounding.
+        let tj = (8 + i) as f64 * (std::f64::consts::PI / 8.0);
+        if integrator.name() == "rk4" {
+            assert!((t - tj).abs() <= 4.0 * f64::EPSILON * tj, "{t} vs {tj}");
+        } else {
+            assert_eq!(t, tj);
+        }
         assert!(
             (x - (w * t).cos()).abs() < tol,
             "{}: sample {j}: {x}",
