@@ -50,7 +50,7 @@ pub enum Analysis {
 pub enum Outcome {
     // ---- variants: geometry, stiffness, impact (stage helper A) ----
     /// `geometry`.
-    Geometry(herringbone_geometry::GeometryOutcome),
+    Geometry(Box<herringbone_geometry::GeometryOutcome>),
     /// `stiffness`.
     Stiffness(Box<herringbone_contact::StiffnessOutcome>),
     /// `impact`.
@@ -87,9 +87,9 @@ pub fn run_with(inputs: &Inputs, analysis: &Analysis, progress: Progress) -> Res
     let _ = (inputs, progress);
     match analysis {
         // ---- arms: each helper replaces its own ----
-        Analysis::Geometry => Ok(Outcome::Geometry(
+        Analysis::Geometry => Ok(Outcome::Geometry(Box::new(
             herringbone_geometry::GeometryOutcome::new(inputs.pair()?),
-        )),
+        ))),
         Analysis::Stiffness => {
             let cycle = crate::stages::mesh_cycle(inputs)?;
             Ok(Outcome::Stiffness(Box::new(
