@@ -241,7 +241,12 @@ impl DynamicsSettings {
         Ok(p)
     }
 
-    fn geometry_params(&self, g: &GearPair, gm: &GeometryModel, ext: &External) -> Result<Params12> {
+    fn geometry_params(
+        &self,
+        g: &GearPair,
+        gm: &GeometryModel,
+        ext: &External,
+    ) -> Result<Params12> {
         let b = &gm.bearings;
         let zeta = self.damping_ratio;
         let zeta_m = gm.mesh_damping_ratio;

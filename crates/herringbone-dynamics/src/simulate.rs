@@ -135,8 +135,7 @@ impl SimulateOutcome {
     /// The `simulate --json` object (the serialised summary; the facade's
     /// `Outcome::to_json` adds `schema_version`).
     pub fn to_json(&self) -> Result<serde_json::Value> {
-        serde_json::to_value(&self.summary)
-            .map_err(|e| Error::io("<simulate summary>", e))
+        serde_json::to_value(&self.summary).map_err(|e| Error::io("<simulate summary>", e))
     }
 }
 

@@ -1,8 +1,8 @@
 //! Invariants and closed-form checks of the lumped models.
 
-use herringbone_dynamics::settings::DynamicsSettings;
 use herringbone_dynamics::excitation::MeshInPulse;
 use herringbone_dynamics::modal::{self, linearize12, linearize_torsional};
+use herringbone_dynamics::settings::DynamicsSettings;
 use herringbone_dynamics::sim::{run_record, run_rms, Atol, GearModel, Method, RunSettings};
 use herringbone_dynamics::six::{Model6, ModelTorsional, SixOptions};
 use herringbone_dynamics::twelve::{backlash, Model12, Params12};

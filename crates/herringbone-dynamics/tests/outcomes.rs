@@ -75,7 +75,10 @@ fn keep_cycles_has_one_range() {
     assert!(e.to_string().contains("run.keep_cycles"), "{e}");
     let ok = CASE.replace("keep_cycles = 200", "keep_cycles = 1000000");
     assert_eq!(
-        DynamicsSettings::from_case(&ok, "b.toml").unwrap().run.keep_cycles,
+        DynamicsSettings::from_case(&ok, "b.toml")
+            .unwrap()
+            .run
+            .keep_cycles,
         1_000_000
     );
 }

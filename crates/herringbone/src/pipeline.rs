@@ -15,7 +15,10 @@ use herringbone_impact::ImpactAnalysis;
 /// The upstream stages a lumped analysis of `inputs` needs, each computed once:
 /// the LTCA's cycle when `[mesh] stiffness = "ltca"` (or the impact needs it), the
 /// impact when `[mesh] impact = "impact"` and `with_impact`.
-fn upstream(inputs: &Inputs, with_impact: bool) -> Result<(Option<MeshCycle>, Option<ImpactAnalysis>)> {
+fn upstream(
+    inputs: &Inputs,
+    with_impact: bool,
+) -> Result<(Option<MeshCycle>, Option<ImpactAnalysis>)> {
     let d = &inputs.dynamics;
     if d.is_lumped() {
         return Ok((None, None));
@@ -190,7 +193,10 @@ mod tests {
             // Rounding of k/n + 0.25 in the phase shift only.
             assert!((a - b).abs() < 1e-9 * a, "{a} vs {b}");
         }
-        let p = inputs.dynamics.params12(inputs.pair.as_ref(), &ext).unwrap();
+        let p = inputs
+            .dynamics
+            .params12(inputs.pair.as_ref(), &ext)
+            .unwrap();
         assert_eq!(p.stagger, 0.25);
         // Common-phase view of the right half = the LTCA's right column.
         let common = right_on_common_phase(&p);

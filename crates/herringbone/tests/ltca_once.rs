@@ -26,6 +26,14 @@ fn simulate_with_ltca_stiffness_and_impact_runs_the_ltca_once() {
         panic!("not a lumped simulation")
     };
     // Both upstream stages were used.
-    assert!(o.notes.iter().any(|n| n.contains("from the LTCA")), "{:?}", o.notes);
-    assert!(o.notes.iter().any(|n| n.contains("from the impact stage")), "{:?}", o.notes);
+    assert!(
+        o.notes.iter().any(|n| n.contains("from the LTCA")),
+        "{:?}",
+        o.notes
+    );
+    assert!(
+        o.notes.iter().any(|n| n.contains("from the impact stage")),
+        "{:?}",
+        o.notes
+    );
 }
