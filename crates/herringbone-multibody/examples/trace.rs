@@ -4,17 +4,37 @@
 use herringbone_ode::bdf::Bdf;
 use herringbone_ode::OdeSystem;
 
+/// The validated pair and `[multibody]` settings of a case file's text.
+fn inputs(
+    text: &str,
+    file: &str,
+) -> herringbone_core::Result<(
+    herringbone_geometry::GearPair,
+    herringbone_multibody::config::MultibodyConfig,
+)> {
+    let doc = herringbone_core::Doc::parse(text, file)?;
+    let pair = herringbone_geometry::case::from_doc(&doc)?;
+    let cfg = herringbone_multibody::config::MultibodyConfig::from_doc(
+        &doc,
+        pair.operating.pinion_speed,
+        pair.operating.load_torque,
+        2.0 * pair.face_width + pair.groove_width,
+    )?;
+    Ok((pair, cfg))
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let text = std::fs::read_to_string(&args[1]).unwrap();
     let from: f64 = args.get(2).map_or(0.0, |s| s.parse().unwrap());
     let to: f64 = args.get(3).map_or(f64::INFINITY, |s| s.parse().unwrap());
-    let mut su = herringbone_multibody::setup(&text, &args[1]).unwrap();
+    let (pair, cfg) = inputs(&text, &args[1]).unwrap();
+    let mut su = herringbone_multibody::setup(&pair, &cfg).unwrap();
     let n = su.model.dim();
     let mut bdf = Bdf::new(n, su.options.clone()).unwrap();
     let y0 = su.model.initial_state();
     bdf.init(&mut su.model, 0.0, &y0).unwrap();
-    let end = su.config.end_time.min(to);
+    let end = cfg.end_time.min(to);
     let mut last = bdf.stats();
     let mut i = 0u64;
     while bdf.t() < end {

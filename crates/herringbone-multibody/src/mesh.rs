@@ -58,7 +58,7 @@ use std::f64::consts::PI;
 
 /// The flank geometry of a pair of rigid involute helical gears (SI units).
 #[derive(Debug, Clone, PartialEq)]
-pub struct MeshGeometry {
+pub struct ContactGeometry {
     pub pinion_teeth: u32,
     pub gear_teeth: u32,
     pub pinion_base_radius: f64,
@@ -81,11 +81,11 @@ pub struct MeshGeometry {
     pub center_distance: f64,
 }
 
-impl MeshGeometry {
+impl ContactGeometry {
     /// From the validated pair of the geometry stage.
     pub fn from_pair(p: &herringbone_geometry::GearPair) -> Self {
         let form = |g: &herringbone_geometry::Gear| g.generated_form_radius().max(g.base_radius);
-        MeshGeometry {
+        ContactGeometry {
             pinion_teeth: p.pinion.teeth,
             gear_teeth: p.gear.teeth,
             pinion_base_radius: p.pinion.base_radius,
@@ -184,7 +184,7 @@ pub struct HalfForces {
 /// The contact model: geometry, slices, contact law, friction.
 #[derive(Debug, Clone)]
 pub struct ToothContact {
-    pub geom: MeshGeometry,
+    pub geom: ContactGeometry,
     pub impact: Impact,
     pub friction: Friction,
     /// Slices per half.
@@ -232,7 +232,7 @@ impl ToothContact {
     /// Build the contact model. `impact` is the law per tooth pair over one half's
     /// face width; `initial_drive_gap` in m along the transverse line of action.
     pub fn new(
-        geom: MeshGeometry,
+        geom: ContactGeometry,
         impact: Impact,
         friction: Friction,
         slices: usize,
@@ -448,7 +448,7 @@ mod tests {
     use herringbone_core::involute::inv;
 
     /// Paper 002's pair with m_n = 1 mm (see the validation notes), face width 20 mm per half.
-    pub(crate) fn paper002_geometry(center_distance: f64) -> MeshGeometry {
+    pub(crate) fn paper002_geometry(center_distance: f64) -> ContactGeometry {
         let (z1, z2) = (48.0, 80.0);
         let mn = 1e-3;
         let beta = 18f64.to_radians();
@@ -458,7 +458,7 @@ mod tests {
         let (r1, r2) = (z1 * mt / 2.0, z2 * mt / 2.0);
         let (rb1, rb2) = (r1 * at.cos(), r2 * at.cos());
         // s_bt / (2 r_b) = π/(2z) + inv α_t for x = 0.
-        MeshGeometry {
+        ContactGeometry {
             pinion_teeth: 48,
             gear_teeth: 80,
             pinion_base_radius: rb1,

@@ -4,7 +4,12 @@
 //! validation notes; here shortened runs (the same physics, fewer output steps)
 //! keep the suite fast.
 
-use herringbone_multibody::{mesh::MeshGeometry, simulate, split_bearings, Simulation};
+use herringbone_core::Doc;
+use herringbone_geometry::GearPair;
+use herringbone_multibody::config::MultibodyConfig;
+use herringbone_multibody::{
+    mesh::ContactGeometry, simulate, split_bearings, StartupOutcome, StartupSummary,
+};
 
 fn case(backlash_mm: f64, end_s: f64, steps: usize, extra: &str) -> String {
     let path = format!(
@@ -22,8 +27,40 @@ fn case(backlash_mm: f64, end_s: f64, steps: usize, extra: &str) -> String {
     format!("{text}\n{extra}")
 }
 
-fn run(text: &str) -> Simulation {
-    simulate(text, "test.toml", |_, _| {}).unwrap()
+/// The validated pair and `[multibody]` settings of a case text.
+fn inputs(text: &str) -> (GearPair, MultibodyConfig) {
+    let doc = Doc::parse(text, "test.toml").unwrap();
+    let pair = herringbone_geometry::case::from_doc(&doc).unwrap();
+    let cfg = MultibodyConfig::from_doc(
+        &doc,
+        pair.operating.pinion_speed,
+        pair.operating.load_torque,
+        2.0 * pair.face_width + pair.groove_width,
+    )
+    .unwrap();
+    (pair, cfg)
+}
+
+fn run(text: &str) -> StartupOutcome {
+    let (pair, cfg) = inputs(text);
+    simulate(&pair, &cfg, |_, _| {}).unwrap()
+}
+
+#[test]
+fn outcome_round_trips_through_json() {
+    let sim = run(&case(0.1, 0.03, 300, ""));
+    let text = serde_json::to_string(&sim).unwrap();
+    let back: StartupOutcome = serde_json::from_str(&text).unwrap();
+    assert_eq!(back, sim);
+    // The summary alone is the `simulate --json` object.
+    let v = serde_json::to_value(&sim.summary).unwrap();
+    assert_eq!(v["model"], "multibody");
+    assert_eq!(v["theoretical_forces"]["tangential_n"], sim.summary.theoretical_forces.tangential_n);
+    let back: StartupSummary = serde_json::from_value(v).unwrap();
+    assert_eq!(back, sim.summary);
+    // Bearing forces read back on their own (the housing response's input).
+    let b = serde_json::to_string(&sim.bearing_forces).unwrap();
+    assert_eq!(serde_json::from_str::<herringbone_multibody::BearingForces>(&b).unwrap(), sim.bearing_forces);
 }
 
 #[test]
@@ -45,16 +82,16 @@ fn steady_mean_forces_match_theory_within_1_5_percent() {
     // and the steady window not being a whole number of mesh periods.
     let sim = run(&case(0.0, 0.3, 6000, ""));
     let s = &sim.summary;
-    let th = &sim.theory;
+    let th = &sim.summary.theoretical_forces;
     for (name, got, want) in [
-        ("tangential", s.mean_tangential_force_n, th.tangential),
-        ("radial", s.mean_radial_force_n, th.radial),
+        ("tangential", s.mean_tangential_force_n, th.tangential_n),
+        ("radial", s.mean_radial_force_n, th.radial_n),
         (
             "axial per half",
             s.mean_axial_force_per_half_n,
-            th.axial_per_half,
+            th.axial_per_half_n,
         ),
-        ("normal", s.mean_normal_force_n, th.normal),
+        ("normal", s.mean_normal_force_n, th.normal_n),
     ] {
         let err = (got - want).abs() / want;
         assert!(
@@ -64,7 +101,7 @@ fn steady_mean_forces_match_theory_within_1_5_percent() {
         );
     }
     // Paper 002's Table 3 values (F_t 237.7641 N, F_n 266.0444 N) are the theory here.
-    assert!((th.tangential - 237.7641).abs() < 1e-3 && (th.normal - 266.0444).abs() < 1e-3);
+    assert!((th.tangential_n - 237.7641).abs() < 1e-3 && (th.normal_n - 266.0444).abs() < 1e-3);
     // Axial cancellation: the resultant is a small fraction of one half's peak (paper: 1.68 %).
     assert!(
         s.mean_axial_resultant_n.abs() < 0.0168 * s.peak_axial_force_per_half_n,
@@ -88,7 +125,7 @@ fn zero_backlash_small_load_never_separates() {
     // separation.)
     assert_eq!(sim.summary.separated_fraction, 0.0);
     // Zero backlash: the first contact is immediate (stage 1 lasts at most one output step).
-    assert!(sim.summary.stage1_end_s.unwrap() <= 0.15 / 3000.0 + 1e-12);
+    assert!(sim.stages.stage1_end_s.unwrap() <= 0.15 / 3000.0 + 1e-12);
 }
 
 #[test]
@@ -104,9 +141,8 @@ fn backlash_study_trends() {
         sa.startup_peak_mesh_force_n,
         sb.startup_peak_mesh_force_n
     );
-    assert!(sb.stage1_end_s.unwrap() > sa.stage1_end_s.unwrap());
-    let range =
-        |s: &herringbone_multibody::Summary| s.steady_speed_max_deg_s - s.steady_speed_min_deg_s;
+    assert!(b.stages.stage1_end_s.unwrap() > a.stages.stage1_end_s.unwrap());
+    let range = |s: &StartupSummary| s.steady_speed_max_deg_s - s.steady_speed_min_deg_s;
     assert!(range(sb) > range(sa), "{} {}", range(sa), range(sb));
     // The mean gear speed is the kinematic one, 60 rpm × 48/80 = 216 °/s, within 0.5 %.
     for s in [sa, sb] {
@@ -151,8 +187,8 @@ fn static_equilibrium_gives_theoretical_forces_exactly() {
     use herringbone_multibody::adams::{Friction, Impact};
     use herringbone_multibody::mesh::{BodyState, HalfForces, ToothContact};
     let text = case(0.0, 0.1, 100, "");
-    let pair = herringbone_geometry::from_case(&text, "t").unwrap();
-    let geom = MeshGeometry::from_pair(&pair);
+    let (pair, _) = inputs(&text);
+    let geom = ContactGeometry::from_pair(&pair);
     let im = Impact {
         stiffness: 2.9e6 * 1e3f64.powf(1.5),
         exponent: 1.5,
@@ -244,7 +280,7 @@ fn axial_float_balances_a_half_phase_error_by_the_closed_form() {
         )
         + &format!("\n[multibody.bushing]\naxial_stiffness_n_per_m = {ka}\n");
     let floating = run(&floating_case);
-    let tan_bb = floating.pair.base_helix_angle.tan();
+    let tan_bb = inputs(&floating_case).0.base_helix_angle.tan();
     let want = ka * eps / (4.0 * tan_bb);
     let got = floating.summary.mean_axial_resultant_n.abs();
     // 5 %: the imbalance that holds the springs needs a slightly unequal load split
@@ -261,7 +297,7 @@ fn axial_float_balances_a_half_phase_error_by_the_closed_form() {
         "fixed {fixed_res} N, floating {got} N"
     );
     // Never more than one half's whole axial force (F_t tan β_w over one half alone).
-    assert!(fixed_res < 2.0 * fixed.theory.axial_per_half * 1.05);
+    assert!(fixed_res < 2.0 * fixed.summary.theoretical_forces.axial_per_half_n * 1.05);
 }
 
 #[test]
@@ -274,8 +310,7 @@ fn contact_damping_at_the_real_approach_removes_the_steady_ringing() {
     let base = case(0.2, 0.2, 4000, "");
     let loose = run(&base);
     let damped = run(&base.replace("penetration_depth_mm = 0.1", "penetration_depth_mm = 0.001"));
-    let range =
-        |s: &herringbone_multibody::Summary| s.steady_mesh_force_max_n - s.steady_mesh_force_min_n;
+    let range = |s: &StartupSummary| s.steady_mesh_force_max_n - s.steady_mesh_force_min_n;
     let (l, d) = (&loose.summary, &damped.summary);
     // Damped: the force stays within 5 % of its mean (266 N) and never separates.
     assert!(range(d) < 0.05 * d.mean_normal_force_n, "{}", range(d));
