@@ -4,6 +4,8 @@
 //! into place, so an interrupted run never leaves a half-written file.
 
 pub mod plot;
+pub mod startup;
+pub mod sweep;
 
 use herringbone_core::{Error, Result};
 use std::io::Write;

@@ -51,6 +51,10 @@ pub enum Outcome {
     // ---- variants: geometry, stiffness, impact (stage helper A) ----
     // ---- variants: lumped simulate, lumped modal (helper B) ----
     // ---- variants: multibody start-up, sweep (helper C) ----
+    /// `simulate` with `model.kind = "multibody"`: the start-up with tooth contact.
+    Startup(Box<herringbone_multibody::StartupOutcome>),
+    /// `sweep`: a study over case keys.
+    Sweep(Box<crate::sweep::SweepOutcome>),
     // ---- variants: structure modal, response (helper D) ----
 }
 
@@ -64,9 +68,10 @@ pub fn run(inputs: &Inputs, analysis: &Analysis) -> Result<Outcome> {
 
 /// [`run`] with a progress callback (multibody integration, sweep points).
 pub fn run_with(inputs: &Inputs, analysis: &Analysis, progress: Progress) -> Result<Outcome> {
-    let _ = (inputs, progress);
     match analysis {
         // ---- arms: each helper replaces its own ----
+        Analysis::Simulate => simulate(inputs, progress),
+        Analysis::Sweep(spec) => Ok(Outcome::Sweep(Box::new(crate::sweep::run(inputs, spec)?))),
         other => Err(Error::input(
             "<command>",
             format!("{other:?}"),
@@ -75,11 +80,34 @@ pub fn run_with(inputs: &Inputs, analysis: &Analysis, progress: Progress) -> Res
     }
 }
 
+/// `simulate`: the multibody start-up when the case asks for it, else the lumped models.
+fn simulate(inputs: &Inputs, progress: Progress) -> Result<Outcome> {
+    if let Some(cfg) = &inputs.multibody {
+        let o = herringbone_multibody::simulate(inputs.pair()?, cfg, |t, end| {
+            progress("multibody", t, end)
+        })?;
+        return Ok(Outcome::Startup(Box::new(o)));
+    }
+    // ---- lumped branch (helper B) ----
+    Err(Error::input(
+        "model.kind",
+        "<lumped>",
+        "not available in this build",
+    ))
+}
+
+/// JSON of a summary (serde), errors as I/O errors naming `what`.
+fn summary_json<T: Serialize>(what: &str, s: &T) -> Result<serde_json::Value> {
+    serde_json::to_value(s).map_err(|e| Error::io(what, e))
+}
+
 impl Outcome {
     /// The JSON object of this outcome (what `--json` prints), with `schema_version`.
-    #[allow(unreachable_code, unused_variables)] // until the variants land
     pub fn to_json(&self) -> Result<serde_json::Value> {
-        let v: Result<serde_json::Value> = match *self {};
+        let v: Result<serde_json::Value> = match self {
+            Outcome::Startup(o) => summary_json("<startup summary>", &o.summary),
+            Outcome::Sweep(o) => summary_json("<sweep summary>", &o.summary),
+        };
         let mut v = v?;
         if let serde_json::Value::Object(m) = &mut v {
             m.insert("schema_version".into(), SCHEMA_VERSION.into());
@@ -90,17 +118,29 @@ impl Outcome {
 
     /// The human-readable summary.
     pub fn text(&self) -> String {
-        match *self {}
+        match self {
+            Outcome::Startup(o) => herringbone_report::startup::text(o),
+            Outcome::Sweep(o) => herringbone_report::sweep::text(o),
+        }
     }
 
     /// Write every file of this outcome (CSV, SVG, `summary.json`) into `dir`.
     pub fn write(&self, dir: &Path) -> Result<()> {
-        let _ = dir;
-        match *self {}
+        match self {
+            Outcome::Startup(o) => {
+                herringbone_report::startup::write(dir, o)?;
+                // With `schema_version`.
+                herringbone_report::write_json(&dir.join("summary.json"), &self.to_json()?)
+            }
+            Outcome::Sweep(o) => herringbone_report::sweep::write(dir, o),
+        }
     }
 
     /// Warnings for stderr.
     pub fn warnings(&self) -> Vec<String> {
-        match *self {}
+        match self {
+            Outcome::Startup(o) => o.warnings.clone(),
+            Outcome::Sweep(_) => Vec::new(),
+        }
     }
 }

@@ -3,18 +3,25 @@
 //!
 //! A key is a dotted case key (`pinion.addendum_coefficient`, `operating.pinion_speed_rpm`);
 //! values are `V1,V2,…` or `start:stop:count` (count values, ends included). Every
-//! combination of the keys' values is one point: the case's TOML table is edited
-//! and the simulate pipeline run. With an output directory each point's result is
-//! written to `DIR/points/<hash>.json` (hash of the edited case text) as soon as
-//! it finishes, so a rerun skips finished points; at the end `DIR/sweep.csv`,
-//! `DIR/rms_vs_<key>.svg` and `DIR/bifurcation_<key>.svg` are written.
+//! combination of the keys' values is one point: the case's TOML table is edited,
+//! validated ([`Inputs::from_case`]) and simulated ([`crate::run`] with
+//! [`Analysis::Simulate`]: the lumped models, or the multibody start-up). A point's
+//! result is its outcome's JSON object, so a multibody point brings its start-up
+//! peak, stage times and steady fluctuation as columns. With an output directory
+//! each point's result is written to `DIR/points/<hash>.json` (hash of the edited
+//! case text) as soon as it finishes, so a rerun skips finished points;
+//! `herringbone_report::sweep::write` draws `DIR/sweep.csv`, `DIR/rms_vs_<key>.svg`
+//! and `DIR/bifurcation_<key>.svg` from the [`SweepOutcome`].
 
 use crate::case::Case;
-use crate::pipeline;
+use crate::inputs::Inputs;
+use crate::run::{Analysis, Outcome};
 use herringbone_core::{Error, Result};
 use rayon::prelude::*;
 use serde_json::{json, Value};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
+
+pub use herringbone_report::sweep::{SweepKey, SweepOutcome, SweepPoint, SweepSummary};
 
 /// A sweep to run: the keys and their values, where to write, and whether to draw
 /// a progress bar.
@@ -23,13 +30,6 @@ pub struct SweepSpec {
     pub keys: Vec<SweepKey>,
     pub out_dir: Option<PathBuf>,
     pub progress_bar: bool,
-}
-
-/// One swept key and its values.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SweepKey {
-    pub key: String,
-    pub values: Vec<f64>,
 }
 
 /// Parse `KEY=V1,V2,…` or `KEY=start:stop:count`.
@@ -165,100 +165,81 @@ pub fn hash(text: &str) -> String {
     format!("{h:016x}")
 }
 
-/// One point's outcome.
-#[derive(Debug, Clone)]
-pub struct PointResult {
-    pub assignments: Vec<(String, f64)>,
-    /// The simulate summary (interface keys), or an `error` message.
-    pub result: Value,
-    /// Poincaré section of Δ₁ (µm) over the last kept cycles, for the bifurcation diagram.
-    pub poincare_delta_um: Vec<f64>,
-    /// True if taken from a previous run's file.
-    pub resumed: bool,
+/// The JSON of a point file (`points/<hash>.json`): what a rerun resumes from.
+fn point_file(p: &SweepPoint) -> Value {
+    let set: serde_json::Map<String, Value> = p
+        .assignments
+        .iter()
+        .map(|(k, v)| (k.clone(), json!(v)))
+        .collect();
+    json!({ "set": set, "result": p.result, "poincare_delta_1_um": p.poincare_delta_um })
 }
 
-impl PointResult {
-    fn to_json(&self) -> Value {
-        let set: serde_json::Map<String, Value> = self
-            .assignments
-            .iter()
-            .map(|(k, v)| (k.clone(), json!(v)))
-            .collect();
-        json!({ "set": set, "result": self.result, "poincare_delta_1_um": self.poincare_delta_um })
-    }
+/// A point from a previous run's file, if it holds a result.
+fn resume(file: &std::path::Path, a: &[(String, f64)]) -> Option<SweepPoint> {
+    let s = std::fs::read_to_string(file).ok()?;
+    let v = serde_json::from_str::<Value>(&s).ok()?;
+    let r = v.get("result")?;
+    let pd = v
+        .get("poincare_delta_1_um")
+        .and_then(|x| x.as_array())
+        .map(|a| a.iter().filter_map(|x| x.as_f64()).collect())
+        .unwrap_or_default();
+    Some(SweepPoint {
+        assignments: a.to_vec(),
+        result: r.clone(),
+        poincare_delta_um: pd,
+        resumed: true,
+    })
 }
 
-/// Runs one point of a model the facade does not run itself (the contact
-/// multibody model, whose summary the CLI builds) and returns its summary.
-pub type PointRunner = dyn Fn(&Case) -> Result<Value> + Sync;
-
-/// Run one point.
-fn run_point(
-    case: &Case,
-    a: &[(String, f64)],
-    runner: Option<&PointRunner>,
-) -> Result<(Value, Vec<f64>)> {
-    let text = apply(case, a)?;
-    let c = Case::from_text(text, &case.file)?;
-    if c.get_str("model.kind")?.as_deref() == Some("multibody") {
-        let run = runner.ok_or_else(|| {
-            Error::input(
-                "model.kind",
-                "multibody",
-                "this sweep runner has no multibody model; use the herringbone CLI",
-            )
-        })?;
-        return Ok((run(&c)?, Vec::new()));
-    }
-    let out = pipeline::simulate(&c)?;
-    let spp = out.settings.samples_per_period as usize;
-    let d: Vec<f64> = herringbone_analysis::poincare(&out.record.delta[0], spp, 0)
+/// The last 50 points of the Poincaré section of Δ₁ (µm), sampled once per mesh
+/// period (`samples_per_period` samples) from the left mesh deflection `delta` (m).
+pub fn poincare_tail(delta: &[f64], samples_per_period: usize) -> Vec<f64> {
+    let d: Vec<f64> = herringbone_analysis::poincare(delta, samples_per_period, 0)
         .iter()
         .map(|x| x * 1e6)
         .collect();
-    let tail = d[d.len().saturating_sub(50)..].to_vec();
-    Ok((out.to_json()?, tail))
+    d[d.len().saturating_sub(50)..].to_vec()
 }
 
-/// The whole sweep's outcome.
-#[derive(Debug, Clone)]
-pub struct SweepOutcome {
-    pub keys: Vec<SweepKey>,
-    pub points: Vec<PointResult>,
-    pub out_dir: Option<PathBuf>,
-}
-
-impl SweepOutcome {
-    /// JSON summary: keys and every point.
-    pub fn to_json(&self) -> Value {
-        json!({
-            "keys": self.keys.iter().map(|k| json!({"key": k.key, "values": k.values})).collect::<Vec<_>>(),
-            "points": self.points.iter().map(|p| p.to_json()).collect::<Vec<_>>(),
-            "resumed_points": self.points.iter().filter(|p| p.resumed).count(),
-            "failed_points": self.points.iter().filter(|p| p.result.get("error").is_some()).count(),
-        })
+/// The Poincaré section a point's outcome contributes to the bifurcation diagram.
+fn poincare_of(outcome: &Outcome) -> Vec<f64> {
+    // MERGE (helper B's lumped outcome): add
+    //   Outcome::Simulate(s) => poincare_tail(&s.record.delta[0], s.settings.samples_per_period as usize),
+    // A multibody start-up has no mesh-period section.
+    match outcome {
+        Outcome::Startup(_) | Outcome::Sweep(_) => Vec::new(),
     }
 }
 
-/// Run a sweep. `progress` draws a bar on stderr.
-pub fn run(
-    case: &Case,
-    keys: Vec<SweepKey>,
-    out_dir: Option<&Path>,
-    progress: bool,
-) -> Result<SweepOutcome> {
-    run_with(case, keys, out_dir, progress, None)
+/// Run one point: the edited case, validated and simulated.
+fn run_point(case: &Case, a: &[(String, f64)]) -> Result<(Value, Vec<f64>)> {
+    let c = Case::from_text(apply(case, a)?, &case.file)?;
+    let inputs = Inputs::from_case(&c)?;
+    if inputs.multibody.is_none() {
+        // TEMPORARY until helper B's `Outcome::Simulate` lands in `run`: the lumped
+        // pipeline directly. At merge delete this block (and `pipeline` use).
+        let out = crate::pipeline::simulate(&c)?;
+        let spp = out.settings.samples_per_period as usize;
+        return Ok((out.to_json()?, poincare_tail(&out.record.delta[0], spp)));
+    }
+    let outcome = crate::run::run(&inputs, &Analysis::Simulate)?;
+    let mut v = outcome.to_json()?;
+    if let Value::Object(m) = &mut v {
+        // Given once, at the top of the sweep's JSON.
+        m.remove("schema_version");
+    }
+    Ok((v, poincare_of(&outcome)))
 }
 
-/// [`run`], with `runner` for the models the facade does not run itself
-/// (`[model] kind = "multibody"`).
-pub fn run_with(
-    case: &Case,
-    keys: Vec<SweepKey>,
-    out_dir: Option<&Path>,
-    progress: bool,
-    runner: Option<&PointRunner>,
-) -> Result<SweepOutcome> {
+/// Run the sweep `spec` over the case of `inputs`: every point in parallel, each
+/// written to `spec.out_dir/points/<hash>.json` as it finishes; points with a file
+/// from a previous run are taken from it. A failing point (no contact, solver
+/// failure, a bad value) is recorded as `{"error": …}`, not fatal.
+pub fn run(inputs: &Inputs, spec: &SweepSpec) -> Result<SweepOutcome> {
+    let case = &inputs.case;
+    let keys = spec.keys.clone();
     if keys.is_empty() {
         return Err(Error::input(
             "--set",
@@ -272,7 +253,7 @@ pub fn run_with(
         let text = apply(case, p)?;
         Case::from_text(text, &case.file)?;
     }
-    let bar = if progress {
+    let bar = if spec.progress_bar {
         let b = indicatif::ProgressBar::new(pts.len() as u64);
         b.set_draw_target(indicatif::ProgressDrawTarget::stderr());
         if let Ok(st) = indicatif::ProgressStyle::with_template(
@@ -284,174 +265,46 @@ pub fn run_with(
     } else {
         indicatif::ProgressBar::hidden()
     };
-    let point_dir = out_dir.map(|d| d.join("points"));
-    let results: Vec<Result<PointResult>> = pts
+    let point_dir = spec.out_dir.as_ref().map(|d| d.join("points"));
+    let results: Vec<Result<SweepPoint>> = pts
         .par_iter()
         .map(|a| {
             let text = apply(case, a)?;
             let file = point_dir
                 .as_ref()
                 .map(|d| d.join(format!("{}.json", hash(&text))));
-            if let Some(f) = &file {
-                if let Ok(s) = std::fs::read_to_string(f) {
-                    if let Ok(v) = serde_json::from_str::<Value>(&s) {
-                        if let Some(r) = v.get("result") {
-                            let pd = v
-                                .get("poincare_delta_1_um")
-                                .and_then(|x| x.as_array())
-                                .map(|a| a.iter().filter_map(|x| x.as_f64()).collect())
-                                .unwrap_or_default();
-                            bar.inc(1);
-                            return Ok(PointResult {
-                                assignments: a.clone(),
-                                result: r.clone(),
-                                poincare_delta_um: pd,
-                                resumed: true,
-                            });
-                        }
-                    }
-                }
+            if let Some(p) = file.as_deref().and_then(|f| resume(f, a)) {
+                bar.inc(1);
+                return Ok(p);
             }
-            let (result, pd) = match run_point(case, a, runner) {
+            let (result, pd) = match run_point(case, a) {
                 Ok(x) => x,
                 // A failing point (no contact, solver failure) is recorded, not fatal.
                 Err(e) => (json!({ "error": e.to_string() }), Vec::new()),
             };
-            let pr = PointResult {
+            let p = SweepPoint {
                 assignments: a.clone(),
                 result,
                 poincare_delta_um: pd,
                 resumed: false,
             };
             if let Some(f) = &file {
-                herringbone_report::write_json(f, &pr.to_json())?;
+                herringbone_report::write_json(f, &point_file(&p))?;
             }
             bar.inc(1);
-            Ok(pr)
+            Ok(p)
         })
         .collect();
     bar.finish_and_clear();
     let points = results.into_iter().collect::<Result<Vec<_>>>()?;
-    let outcome = SweepOutcome {
-        keys,
-        points,
-        out_dir: out_dir.map(|d| d.to_path_buf()),
-    };
-    if let Some(d) = out_dir {
-        write_tables(d, &outcome)?;
-    }
-    Ok(outcome)
-}
-
-const COLUMNS: &[&str] = &[
-    "rms_mesh_acceleration_m_s2",
-    "rms_axial_acceleration_m_s2",
-    "max_dynamic_mesh_force_n",
-    "dynamic_factor",
-    "contact_loss_fraction",
-    "back_side_contact_fraction",
-];
-
-fn write_tables(dir: &Path, o: &SweepOutcome) -> Result<()> {
-    let ok: Vec<&PointResult> = o
-        .points
-        .iter()
-        .filter(|p| p.result.get("error").is_none())
-        .collect();
-    // The interface columns first, then every other number the points share
-    // (the multibody model's start-up and steady statistics, for example).
-    let mut columns: Vec<String> = COLUMNS.iter().map(|s| s.to_string()).collect();
-    if let Some(Value::Object(first)) = ok.first().map(|p| &p.result) {
-        let mut extra: Vec<String> = first
-            .iter()
-            .filter(|(k, v)| {
-                v.is_number()
-                    && !COLUMNS.contains(&k.as_str())
-                    && ok
-                        .iter()
-                        .all(|p| p.result.get(k.as_str()).is_some_and(Value::is_number))
-            })
-            .map(|(k, _)| k.clone())
-            .collect();
-        extra.sort();
-        columns.extend(extra);
-    }
-    let mut headers: Vec<String> = o.keys.iter().map(|k| k.key.clone()).collect();
-    headers.extend(columns.iter().cloned());
-    let mut cols: Vec<Vec<f64>> = vec![Vec::new(); headers.len()];
-    for p in &ok {
-        for (i, (_, v)) in p.assignments.iter().enumerate() {
-            cols[i].push(*v);
-        }
-        for (j, c) in columns.iter().enumerate() {
-            cols[o.keys.len() + j].push(
-                p.result
-                    .get(c.as_str())
-                    .and_then(|x| x.as_f64())
-                    .unwrap_or(0.0),
-            );
-        }
-    }
-    let h: Vec<&str> = headers.iter().map(|s| s.as_str()).collect();
-    let c: Vec<&[f64]> = cols.iter().map(|v| v.as_slice()).collect();
-    herringbone_report::write_csv(&dir.join("sweep.csv"), &h, &c)?;
-    let key = &o.keys[0].key;
-    let safe = key.replace('.', "_");
-    // RMS vs the first key, one series per combination of the other keys.
-    let mut groups: Vec<(String, Vec<&PointResult>)> = Vec::new();
-    for p in &ok {
-        let label = if p.assignments.len() > 1 {
-            p.assignments[1..]
-                .iter()
-                .map(|(k, v)| format!("{k}={v}"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        } else {
-            String::new()
-        };
-        match groups.iter_mut().find(|g| g.0 == label) {
-            Some(g) => g.1.push(p),
-            None => groups.push((label, vec![p])),
-        }
-    }
-    let mut plot = herringbone_report::plot::LinePlot::new(
-        "RMS accelerations over the sweep",
-        key,
-        "RMS acceleration (m/s²)",
-    );
-    for (label, g) in &groups {
-        let x: Vec<f64> = g.iter().map(|p| p.assignments[0].1).collect();
-        for (col, name) in [
-            ("rms_mesh_acceleration_m_s2", "mesh"),
-            ("rms_axial_acceleration_m_s2", "axial"),
-        ] {
-            let y: Vec<f64> = g
-                .iter()
-                .map(|p| p.result.get(col).and_then(|v| v.as_f64()).unwrap_or(0.0))
-                .collect();
-            let n = if label.is_empty() {
-                name.to_string()
-            } else {
-                format!("{name} ({label})")
-            };
-            plot.line(&n, &x, &y);
-        }
-    }
-    plot.write_svg(&dir.join(format!("rms_vs_{safe}.svg")))?;
-    let mut bx = Vec::new();
-    let mut by = Vec::new();
-    for p in &ok {
-        for v in herringbone_analysis::bifurcation_points(&p.poincare_delta_um, 50, 1e-4) {
-            bx.push(p.assignments[0].1);
-            by.push(v);
-        }
-    }
-    let mut plot = herringbone_report::plot::LinePlot::new(
-        "Bifurcation diagram: Poincaré section of the left mesh deflection",
-        key,
-        "Δ₁ at the mesh period (µm)",
-    );
-    plot.points("Poincaré points (last 50 cycles)", &bx, &by);
-    plot.write_svg(&dir.join(format!("bifurcation_{safe}.svg")))?;
-    Ok(())
+    Ok(SweepOutcome {
+        summary: SweepSummary {
+            keys,
+            resumed_points: points.iter().filter(|p| p.resumed).count(),
+            failed_points: points.iter().filter(|p| p.error().is_some()).count(),
+            points,
+        },
+        case_file: case.file.clone(),
+        out_dir: spec.out_dir.clone(),
+    })
 }

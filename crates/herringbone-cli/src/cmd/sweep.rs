@@ -1,9 +1,10 @@
-//! `herringbone sweep CASE --set KEY=V1,V2,... [--set ...] [--out DIR]`.
+//! `herringbone sweep CASE --set KEY=V1,V2,... [--set ...] [--out DIR]`: the study
+//! of `herringbone::sweep`, rendered by `herringbone_report::sweep`.
 
 use crate::common::Output;
 use herringbone::case::Case;
-use herringbone::sweep;
-use herringbone::Error;
+use herringbone::sweep::{self, SweepSpec};
+use herringbone::{Analysis, Error, Inputs};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 
@@ -30,56 +31,17 @@ pub fn run(args: &Args) -> Result<Output, Error> {
         .iter()
         .map(|s| sweep::parse_set(s))
         .collect::<Result<Vec<_>, _>>()?;
-    let progress = std::io::stderr().is_terminal();
-    let multibody = |c: &herringbone::case::Case| -> Result<serde_json::Value, Error> {
-        let sim = herringbone::multibody::simulate(&c.text, &c.file, |_, _| {})?;
-        crate::cmd::simulate_multibody::summary_json(&sim)
+    let spec = SweepSpec {
+        keys,
+        out_dir: args.out.clone(),
+        progress_bar: std::io::stderr().is_terminal(),
     };
-    let o = sweep::run_with(&case, keys, args.out.as_deref(), progress, Some(&multibody))?;
-    let mut text = format!(
-        "herringbone sweep: {} ({} points",
-        case.file,
-        o.points.len()
-    );
-    let resumed = o.points.iter().filter(|p| p.resumed).count();
-    if resumed > 0 {
-        text.push_str(&format!(", {resumed} resumed from a previous run"));
-    }
-    text.push_str(")\n");
-    let names: Vec<&str> = o.keys.iter().map(|k| k.key.as_str()).collect();
-    text.push_str(&format!(
-        "  {}  rms_mesh_m_s2  rms_axial_m_s2  dynamic_factor  contact_loss\n",
-        names.join("  ")
-    ));
-    for p in &o.points {
-        let vals: Vec<String> = p.assignments.iter().map(|(_, v)| format!("{v}")).collect();
-        match p.result.get("error") {
-            Some(e) => text.push_str(&format!(
-                "  {}  failed: {}\n",
-                vals.join("  "),
-                e.as_str().unwrap_or("")
-            )),
-            None => {
-                let g = |k: &str| p.result.get(k).and_then(|v| v.as_f64()).unwrap_or(0.0);
-                text.push_str(&format!(
-                    "  {}  {:.4}  {:.4}  {:.4}  {:.4}\n",
-                    vals.join("  "),
-                    g("rms_mesh_acceleration_m_s2"),
-                    g("rms_axial_acceleration_m_s2"),
-                    g("dynamic_factor"),
-                    g("contact_loss_fraction")
-                ));
-            }
-        }
-    }
-    if let Some(d) = &o.out_dir {
-        text.push_str(&format!(
-            "  wrote {}/sweep.csv, points/*.json and SVG plots\n",
-            d.display()
-        ));
+    let outcome = herringbone::run(&Inputs::from_case(&case)?, &Analysis::Sweep(spec))?;
+    if let Some(dir) = &args.out {
+        outcome.write(dir)?;
     }
     Ok(Output {
-        json: o.to_json(),
-        text,
+        json: outcome.to_json()?,
+        text: outcome.text(),
     })
 }
