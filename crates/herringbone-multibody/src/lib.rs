@@ -38,9 +38,9 @@ pub mod post;
 pub mod record;
 
 pub use outcome::{
-    BearingForceHistory, BearingForceMeans, BearingForces, ForceErrorPercent, ForcePeak,
-    SpeedPeak, StageEnds, StartupOutcome, StartupSeries, StartupSummary, SteadySpectrum,
-    TheoreticalForces, BEARINGS,
+    BearingForceHistory, BearingForceMeans, BearingForces, ForceErrorPercent, ForcePeak, SpeedPeak,
+    StageEnds, StartupOutcome, StartupSeries, StartupSummary, SteadySpectrum, TheoreticalForces,
+    BEARINGS,
 };
 
 use config::{Drive, MultibodyConfig};
@@ -161,14 +161,7 @@ pub fn simulate(
         axial_per_half_n: nf.axial_per_half,
         normal_n: nf.normal,
     };
-    let steady = post::summarize(
-        &series,
-        &bearing_forces,
-        cfg,
-        mesh_frequency_hz,
-        dt,
-        theory,
-    )?;
+    let steady = post::summarize(&series, &bearing_forces, cfg, mesh_frequency_hz, dt, theory)?;
     let post::Steady {
         mut summary,
         stages,

@@ -55,12 +55,18 @@ fn outcome_round_trips_through_json() {
     // The summary alone is the `simulate --json` object.
     let v = serde_json::to_value(&sim.summary).unwrap();
     assert_eq!(v["model"], "multibody");
-    assert_eq!(v["theoretical_forces"]["tangential_n"], sim.summary.theoretical_forces.tangential_n);
+    assert_eq!(
+        v["theoretical_forces"]["tangential_n"],
+        sim.summary.theoretical_forces.tangential_n
+    );
     let back: StartupSummary = serde_json::from_value(v).unwrap();
     assert_eq!(back, sim.summary);
     // Bearing forces read back on their own (the housing response's input).
     let b = serde_json::to_string(&sim.bearing_forces).unwrap();
-    assert_eq!(serde_json::from_str::<herringbone_multibody::BearingForces>(&b).unwrap(), sim.bearing_forces);
+    assert_eq!(
+        serde_json::from_str::<herringbone_multibody::BearingForces>(&b).unwrap(),
+        sim.bearing_forces
+    );
 }
 
 #[test]

@@ -15,7 +15,8 @@ pub fn text(o: &StartupOutcome) -> String {
     let er = &s.force_error_percent;
     let st = |v: Option<f64>| v.map_or("not reached".to_string(), |t| format!("{t:.4} s"));
     let mut t = String::new();
-    t += "herringbone simulate — contact multibody model (rigid gears, IMPACT tooth contact, BDF)\n";
+    t +=
+        "herringbone simulate — contact multibody model (rigid gears, IMPACT tooth contact, BDF)\n";
     t += &format!(
         "  centre distance {:.4} mm, normal backlash {:.4} mm, mesh frequency {:.2} Hz\n",
         s.center_distance_mm, s.normal_backlash_mm, s.mesh_frequency_hz

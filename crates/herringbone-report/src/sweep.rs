@@ -322,7 +322,10 @@ mod tests {
         assert_eq!(v["points"][0]["set"]["z.b"], 1.0);
         assert_eq!(v["points"][0]["poincare_delta_1_um"][1], 0.2 / 3.0);
         assert_eq!(o.finished().len(), 1);
-        assert_eq!(o.summary.points[1].error(), Some("lumped.m_p = -1: must be > 0"));
+        assert_eq!(
+            o.summary.points[1].error(),
+            Some("lumped.m_p = -1: must be > 0")
+        );
         let cols = o.columns();
         assert_eq!(cols.len(), COLUMNS.len());
     }
