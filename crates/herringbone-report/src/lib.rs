@@ -12,6 +12,8 @@ pub mod plot;
 pub mod stiffness;
 pub mod lumped_modal;
 pub mod simulate;
+pub mod startup;
+pub mod sweep;
 
 use herringbone_core::{Error, Result};
 use std::io::Write;

@@ -61,6 +61,10 @@ pub enum Outcome {
     /// `modal` of a lumped model.
     LumpedModal(herringbone_dynamics::LumpedModalOutcome),
     // ---- variants: multibody start-up, sweep (helper C) ----
+    /// `simulate` with `model.kind = "multibody"`: the start-up with tooth contact.
+    Startup(Box<herringbone_multibody::StartupOutcome>),
+    /// `sweep`: a study over case keys.
+    Sweep(Box<crate::sweep::SweepOutcome>),
     // ---- variants: structure modal, response (helper D) ----
 }
 
@@ -88,7 +92,6 @@ pub fn run(inputs: &Inputs, analysis: &Analysis) -> Result<Outcome> {
 
 /// [`run`] with a progress callback (multibody integration, sweep points).
 pub fn run_with(inputs: &Inputs, analysis: &Analysis, progress: Progress) -> Result<Outcome> {
-    let _ = (inputs, progress);
     match analysis {
         // ---- arms: each helper replaces its own ----
         Analysis::Geometry => Ok(Outcome::Geometry(Box::new(
@@ -129,6 +132,8 @@ pub fn run_with(inputs: &Inputs, analysis: &Analysis, progress: Progress) -> Res
         Analysis::Modal if !has_structure(inputs) => {
             crate::pipeline::lumped_modal_inputs(inputs).map(Outcome::LumpedModal)
         }
+        Analysis::Simulate => simulate(inputs, progress),
+        Analysis::Sweep(spec) => Ok(Outcome::Sweep(Box::new(crate::sweep::run(inputs, spec)?))),
         other => Err(Error::input(
             "<command>",
             format!("{other:?}"),
@@ -142,6 +147,24 @@ fn has_structure(inputs: &Inputs) -> bool {
     ["shaft", "housing"]
         .iter()
         .any(|s| inputs.case.has_section(s).unwrap_or(false))
+/// `simulate`: the multibody start-up when the case asks for it, else the lumped models.
+fn simulate(inputs: &Inputs, progress: Progress) -> Result<Outcome> {
+    if let Some(cfg) = &inputs.multibody {
+        let o = herringbone_multibody::simulate(inputs.pair()?, cfg, |t, end| {
+            progress("multibody", t, end)
+        })?;
+        return Ok(Outcome::Startup(Box::new(o)));
+    }
+    // ---- lumped branch (helper B) ----
+    Err(Error::input(
+        "model.kind",
+        "<lumped>",
+        "not available in this build",
+    ))
+}
+/// JSON of a summary (serde), errors as I/O errors naming `what`.
+fn summary_json<T: Serialize>(what: &str, s: &T) -> Result<serde_json::Value> {
+    serde_json::to_value(s).map_err(|e| Error::io(what, e))
 }
 
 impl Outcome {
@@ -156,6 +179,8 @@ impl Outcome {
             Outcome::Impact(o) => json(serde_json::to_value(&o.summary)),
             Outcome::Simulate(o) => o.to_json(),
             Outcome::LumpedModal(o) => to_value(&o.summary),
+            Outcome::Startup(o) => summary_json("<startup summary>", &o.summary),
+            Outcome::Sweep(o) => summary_json("<sweep summary>", &o.summary),
         };
         let mut v = v?;
         if let serde_json::Value::Object(m) = &mut v {
@@ -173,6 +198,8 @@ impl Outcome {
             Outcome::Impact(o) => herringbone_report::impact::text(o),
             Outcome::Simulate(o) => herringbone_report::simulate::text(o),
             Outcome::LumpedModal(o) => herringbone_report::lumped_modal::text(o),
+            Outcome::Startup(o) => herringbone_report::startup::text(o),
+            Outcome::Sweep(o) => herringbone_report::sweep::text(o),
         }
     }
 
@@ -184,6 +211,12 @@ impl Outcome {
             Outcome::Impact(o) => herringbone_report::impact::write(dir, o),
             Outcome::Simulate(o) => herringbone_report::simulate::write(dir, o),
             Outcome::LumpedModal(o) => herringbone_report::lumped_modal::write(dir, o),
+            Outcome::Startup(o) => {
+                herringbone_report::startup::write(dir, o)?;
+                // With `schema_version`.
+                herringbone_report::write_json(&dir.join("summary.json"), &self.to_json()?)
+            }
+            Outcome::Sweep(o) => herringbone_report::sweep::write(dir, o),
         }
     }
 
@@ -194,6 +227,8 @@ impl Outcome {
             Outcome::Geometry(_) | Outcome::Stiffness(_) | Outcome::Impact(_) => Vec::new(),
             Outcome::Simulate(o) => o.warnings.clone(),
             Outcome::LumpedModal(o) => o.warnings.clone(),
+            Outcome::Startup(o) => o.warnings.clone(),
+            Outcome::Sweep(_) => Vec::new(),
         }
     }
 }
