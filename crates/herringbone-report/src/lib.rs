@@ -4,6 +4,9 @@
 //! into place, so an interrupted run never leaves a half-written file.
 
 pub mod plot;
+pub mod response;
+pub mod structure_modal;
+pub mod vtu;
 
 use herringbone_core::{Error, Result};
 use std::io::Write;

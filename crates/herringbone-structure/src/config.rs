@@ -1,11 +1,15 @@
 //! Case-file sections `[[shaft]]`, `[housing]`, `[response]` and their
-//! validation into model types. Lengths in mm in the file, SI inside.
+//! validation into model types ([`StructureCase`]). Lengths in mm in the file,
+//! SI inside; paths are resolved against the case file's directory.
+//!
+//! Validation reads no mesh and runs no gmsh: the mesh is loaded (or meshed) by
+//! the analysis ([`crate::study`]).
 
 use crate::beam::{Bearing, Disk, Segment, Shaft};
 use crate::housing::Coupling;
 use crate::response::Damping;
 use crate::tet::Material;
-use herringbone_core::{check, Doc, Error, Result};
+use herringbone_core::{check, Collect, Doc, Error, Result};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
@@ -122,16 +126,68 @@ pub struct View {
     pub response: Option<RawResponse>,
 }
 
-pub fn view(text: &str, file: &str) -> Result<View> {
-    Doc::parse(text, file)?.view()
+/// The structure sections of a case, validated (SI units, resolved paths).
+#[derive(Debug, Clone)]
+pub struct StructureCase {
+    /// `[[shaft]]`, in file order.
+    pub shafts: Vec<ShaftCase>,
+    /// `[housing]`.
+    pub housing: Option<HousingCase>,
+    /// `[response]` (its defaults when the section is absent).
+    pub response: ResponseCase,
 }
 
-/// This stage's view of a parsed case.
-pub fn view_doc(doc: &Doc) -> Result<View> {
-    doc.view()
+impl StructureCase {
+    /// Validate `[[shaft]]`, `[housing]` and `[response]` of a parsed case. The
+    /// three sections are checked independently and their errors reported
+    /// together; relative paths are resolved against `doc.file()`'s directory.
+    ///
+    /// ```
+    /// use herringbone_core::Doc;
+    /// use herringbone_structure::config::StructureCase;
+    /// let text = "[[shaft]]\nname = \"s\"\nyoungs_modulus_gpa = 210.0\npoisson_ratio = 0.3\n\
+    ///             density_kg_m3 = 7850.0\nsegments = [{ length_mm = 500.0, outer_diameter_mm = 40.0 }]\n";
+    /// let case = StructureCase::from_doc(&Doc::parse(text, "case.toml").unwrap()).unwrap();
+    /// assert_eq!(case.shafts.len(), 1);
+    /// assert!((case.shafts[0].shaft.length() - 0.5).abs() < 1e-12);
+    /// assert!(case.has_structure() && case.housing.is_none());
+    /// ```
+    pub fn from_doc(doc: &Doc) -> Result<StructureCase> {
+        let view: View = doc.view()?;
+        let mut c = Collect::new();
+        let shafts = c.take(shafts(view.shaft.as_deref().unwrap_or(&[])));
+        let housing = match &view.housing {
+            Some(h) => c.take(housing(h, doc.file())).map(Some),
+            None => Some(None),
+        };
+        let response = c.take(response(
+            &view.response.clone().unwrap_or_default(),
+            doc.file(),
+        ));
+        match (shafts, housing, response) {
+            (Some(shafts), Some(housing), Some(response)) => c.finish(StructureCase {
+                shafts,
+                housing,
+                response,
+            }),
+            _ => c.finish(()).and_then(|()| {
+                Err(Error::input(
+                    "<case>",
+                    "<invalid>",
+                    "the structure sections did not validate (internal: no error was recorded)",
+                ))
+            }),
+        }
+    }
+
+    /// True if the case has `[[shaft]]` or `[housing]` (a structure `modal`).
+    pub fn has_structure(&self) -> bool {
+        !self.shafts.is_empty() || self.housing.is_some()
+    }
 }
 
 /// A validated shaft with its mode count.
+#[derive(Debug, Clone)]
 pub struct ShaftCase {
     pub shaft: Shaft,
     pub modes: usize,
@@ -254,6 +310,7 @@ pub fn shafts(raw: &[RawShaft]) -> Result<Vec<ShaftCase>> {
 }
 
 /// Where the housing mesh comes from.
+#[derive(Debug, Clone, PartialEq)]
 pub enum MeshSource {
     Msh(PathBuf),
     Geo {
@@ -263,6 +320,8 @@ pub enum MeshSource {
     },
 }
 
+/// The validated `[housing]`.
+#[derive(Debug, Clone)]
 pub struct HousingCase {
     pub source: MeshSource,
     pub unit_scale: f64,
@@ -397,12 +456,30 @@ pub fn run_gmsh(geo: &Path, size_mm: Option<f64>, order: i64, out: &Path) -> Res
     Ok(())
 }
 
+/// An output point of the housing response.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ResponsePoint {
+    pub name: String,
+    pub at: PointAt,
+}
+
+/// Where a response point is.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PointAt {
+    /// The mesh node nearest to this position (m).
+    Nearest([f64; 3]),
+    /// The reference point of this bearing group.
+    Group(String),
+}
+
+/// The validated `[response]`.
+#[derive(Debug, Clone)]
 pub struct ResponseCase {
     pub forces_csv: Option<PathBuf>,
     pub damping: Damping,
     pub t_start: Option<f64>,
     pub t_end: Option<f64>,
-    pub points: Vec<RawPoint>,
+    pub points: Vec<ResponsePoint>,
     pub stress_times: Vec<f64>,
     pub mesh_frequency_hz: Option<f64>,
     pub harmonics: usize,
@@ -462,15 +539,25 @@ pub fn response(raw: &RawResponse, case_file: &str) -> Result<ResponseCase> {
             ))
         }
     };
+    let mut points = Vec::with_capacity(raw.points.len());
     for (i, p) in raw.points.iter().enumerate() {
-        let has_xyz = p.x_mm.is_some() && p.y_mm.is_some() && p.z_mm.is_some();
-        if has_xyz == p.group.is_some() {
-            return Err(Error::input(
-                format!("response.points[{i}]"),
-                &p.name,
-                "either x_mm, y_mm, z_mm (nearest node) or group (a bearing reference point)",
-            ));
-        }
+        let at = match (p.x_mm, p.y_mm, p.z_mm, &p.group) {
+            (Some(x), Some(y), Some(z), None) => PointAt::Nearest([x, y, z].map(|v| v * 1e-3)),
+            (_, _, _, Some(g)) if p.x_mm.is_none() || p.y_mm.is_none() || p.z_mm.is_none() => {
+                PointAt::Group(g.clone())
+            }
+            _ => {
+                return Err(Error::input(
+                    format!("response.points[{i}]"),
+                    &p.name,
+                    "either x_mm, y_mm, z_mm (nearest node) or group (a bearing reference point)",
+                ))
+            }
+        };
+        points.push(ResponsePoint {
+            name: p.name.clone(),
+            at,
+        });
     }
     if let (Some(a), Some(b)) = (raw.t_start_s, raw.t_end_s) {
         if b <= a {
@@ -556,7 +643,7 @@ pub fn response(raw: &RawResponse, case_file: &str) -> Result<ResponseCase> {
         damping,
         t_start: raw.t_start_s,
         t_end: raw.t_end_s,
-        points: raw.points.clone(),
+        points,
         stress_times: raw.stress_times_s.clone(),
         mesh_frequency_hz: raw
             .mesh_frequency_hz
@@ -570,6 +657,7 @@ pub fn response(raw: &RawResponse, case_file: &str) -> Result<ResponseCase> {
 }
 
 /// Bearing force time series: `time_s`, then `<name>_fx_n, _fy_n, _fz_n`.
+#[derive(Debug, Clone, PartialEq)]
 pub struct Forces {
     pub time: Vec<f64>,
     /// per bearing: [fx, fy, fz] series

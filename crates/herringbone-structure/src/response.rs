@@ -313,41 +313,6 @@ fn derivatives(forces: &[Vec<f64>], dt: f64) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
     d.into_iter().unzip()
 }
 
-/// Single-sided amplitude spectrum (Hann window, amplitude-corrected so a
-/// sinusoid of amplitude A on a bin reads A). Returns (frequencies Hz, amplitudes).
-pub fn amplitude_spectrum(x: &[f64], dt: f64) -> (Vec<f64>, Vec<f64>) {
-    use realfft::RealFftPlanner;
-    let n = x.len();
-    if n < 4 {
-        return (vec![], vec![]);
-    }
-    let mean = x.iter().sum::<f64>() / n as f64;
-    let mut w = vec![0.0; n];
-    let mut wsum = 0.0;
-    for i in 0..n {
-        let h = 0.5 - 0.5 * (2.0 * std::f64::consts::PI * i as f64 / n as f64).cos();
-        w[i] = (x[i] - mean) * h;
-        wsum += h;
-    }
-    let mut planner = RealFftPlanner::<f64>::new();
-    let fft = planner.plan_fft_forward(n);
-    let mut out = fft.make_output_vec();
-    // The input buffer length is n by construction; process cannot fail.
-    if fft.process(&mut w, &mut out).is_err() {
-        return (vec![], vec![]);
-    }
-    let freqs: Vec<f64> = (0..out.len()).map(|k| k as f64 / (n as f64 * dt)).collect();
-    let amps: Vec<f64> = out
-        .iter()
-        .enumerate()
-        .map(|(k, c)| {
-            let s = if k == 0 { 1.0 } else { 2.0 };
-            s * (c.re * c.re + c.im * c.im).sqrt() / wsum
-        })
-        .collect();
-    (freqs, amps)
-}
-
 /// Complex Fourier amplitude of x at Ω: the mean is removed and the samples
 /// are Hann-weighted, X̂ = 2 Σ (x_j − x̄) h_j e^{−iΩt_j} / Σ h_j, so a window
 /// that is not a whole number of periods does not leak the (large) mean

@@ -2,9 +2,7 @@
 
 #![allow(clippy::needless_range_loop)]
 
-use herringbone_structure::response::{
-    amplitude_spectrum, fourier_amplitude, ModalBasis, Propagator,
-};
+use herringbone_structure::response::{fourier_amplitude, ModalBasis, Propagator};
 use std::f64::consts::PI;
 
 fn sdof(omega: f64, zeta: f64) -> ModalBasis {
@@ -93,7 +91,8 @@ fn harmonic_steady_state_matches_time_domain_and_closed_form() {
     // at Ω the interpolant of a sampled sine has amplitude sinc²(Ωh/2).
     let x = 2.0 * PI * fexc * dt / 2.0;
     let interp = (x.sin() / x).powi(2);
-    let (fr, am) = amplitude_spectrum(tail, dt);
+    let sp = herringbone_analysis::spectrum(tail, 1.0 / dt).unwrap();
+    let (fr, am) = (sp.frequency_hz, sp.amplitude);
     let kmax = (1..am.len())
         .max_by(|&a, &b| am[a].total_cmp(&am[b]))
         .unwrap();

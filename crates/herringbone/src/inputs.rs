@@ -25,8 +25,9 @@ pub struct Inputs {
     pub dynamics: herringbone_dynamics::case::DynamicsCase,
     /// `[multibody]`, validated when `model.kind = "multibody"`.
     pub multibody: Option<herringbone_multibody::config::MultibodyConfig>,
-    /// `[[shaft]]`, `[housing]`, `[response]`.
-    pub structure: herringbone_structure::config::View,
+    /// `[[shaft]]`, `[housing]`, `[response]` (validated; meshes are read by the
+    /// analyses).
+    pub structure: herringbone_structure::StructureCase,
     /// Warnings of the validation (e.g. interference within rounding).
     pub warnings: Vec<String>,
 }
@@ -67,7 +68,7 @@ impl Inputs {
         } else {
             None
         };
-        let structure = c.take(herringbone_structure::config::view_doc(&doc));
+        let structure = c.take(herringbone_structure::StructureCase::from_doc(&doc));
         let (Some(stiffness), Some(impact), Some(dynamics), Some(structure)) =
             (stiffness, impact, dynamics, structure)
         else {

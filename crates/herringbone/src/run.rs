@@ -52,6 +52,10 @@ pub enum Outcome {
     // ---- variants: lumped simulate, lumped modal (helper B) ----
     // ---- variants: multibody start-up, sweep (helper C) ----
     // ---- variants: structure modal, response (helper D) ----
+    /// Shaft and housing modes (`modal` on a case with `[[shaft]]`/`[housing]`).
+    StructureModal(herringbone_structure::StructureModalOutcome),
+    /// Forced response of the housing or a shaft.
+    Response(herringbone_structure::ResponseOutcome),
 }
 
 /// Progress of a long run: `(what, done, total)`.
@@ -67,6 +71,9 @@ pub fn run_with(inputs: &Inputs, analysis: &Analysis, progress: Progress) -> Res
     let _ = (inputs, progress);
     match analysis {
         // ---- arms: each helper replaces its own ----
+        // helper D: structure modal (before the lumped `Analysis::Modal` arm), response
+        Analysis::Modal if inputs.structure.has_structure() => structure_modal(inputs),
+        Analysis::Response { forces } => response(inputs, forces.as_deref()),
         other => Err(Error::input(
             "<command>",
             format!("{other:?}"),
@@ -75,11 +82,31 @@ pub fn run_with(inputs: &Inputs, analysis: &Analysis, progress: Progress) -> Res
     }
 }
 
+/// `modal` on a case with `[[shaft]]` or `[housing]`: FE modes of the shafts and
+/// the housing.
+fn structure_modal(inputs: &Inputs) -> Result<Outcome> {
+    herringbone_structure::study::modal(&inputs.structure).map(Outcome::StructureModal)
+}
+
+/// `response`: the housing's (or a shaft's) forced response; `forces` replaces
+/// `response.forces_csv`.
+fn response(inputs: &Inputs, forces: Option<&Path>) -> Result<Outcome> {
+    herringbone_structure::study::response(&inputs.structure, forces).map(Outcome::Response)
+}
+
+/// The JSON value of a summary.
+fn summary_json<T: Serialize>(summary: &T) -> Result<serde_json::Value> {
+    serde_json::to_value(summary).map_err(|e| Error::io("<summary>", e))
+}
+
 impl Outcome {
     /// The JSON object of this outcome (what `--json` prints), with `schema_version`.
     #[allow(unreachable_code, unused_variables)] // until the variants land
     pub fn to_json(&self) -> Result<serde_json::Value> {
-        let v: Result<serde_json::Value> = match *self {};
+        let v: Result<serde_json::Value> = match self {
+            Outcome::StructureModal(o) => summary_json(&o.summary),
+            Outcome::Response(o) => summary_json(&o.summary),
+        };
         let mut v = v?;
         if let serde_json::Value::Object(m) = &mut v {
             m.insert("schema_version".into(), SCHEMA_VERSION.into());
@@ -90,17 +117,24 @@ impl Outcome {
 
     /// The human-readable summary.
     pub fn text(&self) -> String {
-        match *self {}
+        match self {
+            Outcome::StructureModal(o) => herringbone_report::structure_modal::text(o),
+            Outcome::Response(o) => herringbone_report::response::text(o),
+        }
     }
 
     /// Write every file of this outcome (CSV, SVG, `summary.json`) into `dir`.
     pub fn write(&self, dir: &Path) -> Result<()> {
-        let _ = dir;
-        match *self {}
+        match self {
+            Outcome::StructureModal(o) => herringbone_report::structure_modal::write(dir, o),
+            Outcome::Response(o) => herringbone_report::response::write(dir, o),
+        }
     }
 
     /// Warnings for stderr.
     pub fn warnings(&self) -> Vec<String> {
-        match *self {}
+        match self {
+            Outcome::StructureModal(_) | Outcome::Response(_) => Vec::new(),
+        }
     }
 }

@@ -1,16 +1,27 @@
-//! The stage's studies, as the CLI runs them: housing and shaft modal analysis,
-//! and the housing's forced response to bearing forces (paper 001 §4–5).
+//! The housing (paper 001 §4.2, §5): modes with effective masses, and the forced
+//! response to bearing forces by modal superposition, with element stresses
+//! σ(t) = Σ_k q_k(t) S_k (S_k the centroid stress of mode k) and hot spots.
+//!
+//! Effective modal mass of mode k in direction d: m_eff = (φ_kᵀ M r_d)² with r_d
+//! the rigid translation in d and φ_k mass-normalised; its sum over all modes is
+//! the free mass r_dᵀ M r_d.
 
-use crate::beam::{classify, ShaftModel};
-use crate::config::{HousingCase, MeshSource, ResponseCase, ShaftCase};
+use super::{modal_omega_zeta, peak};
+use crate::config::{HousingCase, MeshSource, PointAt, ResponseCase};
 use crate::eigen::{lowest_modes, EigenOptions, Modes};
 use crate::housing::Housing;
 use crate::msh;
-use crate::response::{amplitude_spectrum, fourier_amplitude, peak, ModalBasis};
+use crate::outcome::{
+    ChannelSeries, Grid, HousingModalData, HousingModalSummary, HousingMode,
+    HousingResponseData, HousingResponseSummary, HousingShape, PointLocation, PointResponse,
+    ResponseData, ResponseOutcome, ResponseSummary, Xyz,
+};
+use crate::response::{fourier_amplitude, ModalBasis};
 use crate::sparse::Term;
-use crate::tet::{stress_at, von_mises};
+use crate::tet::{stress_at, von_mises, TetKind};
 use herringbone_core::{Error, Result};
 use rayon::prelude::*;
+use std::collections::BTreeMap;
 use std::time::Instant;
 
 /// Housing modes with effective masses.
@@ -123,35 +134,6 @@ pub fn observe(rows: &[Vec<Term>; 3], u: &[f64]) -> [f64; 3] {
     [0, 1, 2].map(|d| rows[d].iter().map(|t| t.coef * u[t.dof as usize]).sum())
 }
 
-pub struct ShaftModal {
-    pub name: String,
-    pub model: ShaftModel,
-    pub modes: Modes,
-    pub kinds: Vec<&'static str>,
-}
-
-pub fn shaft_modal(sc: &ShaftCase) -> Result<ShaftModal> {
-    let model = sc.shaft.assemble();
-    let modes = lowest_modes(
-        &model.k,
-        &model.m,
-        &EigenOptions {
-            modes: sc.modes.min(model.k.n),
-            ..Default::default()
-        },
-    )?;
-    let lmax = modes.eigenvalues.iter().fold(0.0f64, |a, &b| a.max(b));
-    let kinds = (0..modes.count())
-        .map(|k| classify(&model.m, modes.vector(k), modes.eigenvalues[k], lmax).0)
-        .collect();
-    Ok(ShaftModal {
-        name: sc.shaft.name.clone(),
-        model,
-        modes,
-        kinds,
-    })
-}
-
 /// Nodal displacement vectors of a global vector (node DOFs through the map).
 pub fn nodal_displacements(h: &Housing, u: &[f64]) -> Vec<[f64; 3]> {
     let mut nd = vec![0.0; 3 * h.mesh.nodes.len()];
@@ -196,67 +178,6 @@ pub fn centroid(h: &Housing, e: usize) -> [f64; 3] {
         }
     }
     c
-}
-
-/// VTK XML unstructured grid (ASCII) with point vectors and cell scalars.
-pub fn vtu(
-    h: &Housing,
-    point_vectors: &[(String, Vec<[f64; 3]>)],
-    cell_scalars: &[(String, Vec<f64>)],
-) -> String {
-    use std::fmt::Write;
-    let m = &h.mesh;
-    let ne = m.element_count();
-    let nn = m.kind.nodes();
-    let mut s = String::new();
-    let _ = writeln!(s, "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n<UnstructuredGrid>");
-    let _ = writeln!(
-        s,
-        "<Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">",
-        m.nodes.len(),
-        ne
-    );
-    s.push_str("<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n");
-    for p in &m.nodes {
-        let _ = writeln!(s, "{:e} {:e} {:e}", p[0], p[1], p[2]);
-    }
-    s.push_str("</DataArray></Points>\n<Cells><DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n");
-    // VTK_QUADRATIC_TETRA mid-edge order: (0,1),(1,2),(2,0),(0,3),(1,3),(2,3) = ours.
-    for e in 0..ne {
-        let el = m.element(e);
-        let line: Vec<String> = el.iter().map(|n| n.to_string()).collect();
-        let _ = writeln!(s, "{}", line.join(" "));
-    }
-    s.push_str("</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n");
-    for e in 0..ne {
-        let _ = write!(s, "{} ", (e + 1) * nn);
-    }
-    s.push_str("\n</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n");
-    let t = if nn == 10 { 24 } else { 10 };
-    for _ in 0..ne {
-        let _ = write!(s, "{t} ");
-    }
-    s.push_str("\n</DataArray></Cells>\n<PointData>\n");
-    for (name, v) in point_vectors {
-        let _ = writeln!(s, "<DataArray type=\"Float64\" Name=\"{name}\" NumberOfComponents=\"3\" format=\"ascii\">");
-        for p in v {
-            let _ = writeln!(s, "{:e} {:e} {:e}", p[0], p[1], p[2]);
-        }
-        s.push_str("</DataArray>\n");
-    }
-    s.push_str("</PointData>\n<CellData>\n");
-    for (name, v) in cell_scalars {
-        let _ = writeln!(
-            s,
-            "<DataArray type=\"Float64\" Name=\"{name}\" format=\"ascii\">"
-        );
-        for x in v {
-            let _ = write!(s, "{x:e} ");
-        }
-        s.push_str("\n</DataArray>\n");
-    }
-    s.push_str("</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n");
-    s
 }
 
 /// One response channel (a point and direction).
@@ -357,7 +278,7 @@ pub fn housing_response(
     let mut point_rows: Vec<(String, [Vec<Term>; 3])> = Vec::new();
     let mut point_nodes = Vec::new();
     for (i, p) in rc.points.iter().enumerate() {
-        if let Some(g) = &p.group {
+        if let PointAt::Group(g) = &p.at {
             let br = h.bearings.iter().find(|b| &b.name == g).ok_or_else(|| {
                 Error::input(
                     format!("response.points[{i}].group"),
@@ -374,13 +295,7 @@ pub fn housing_response(
             })?;
             point_nodes.push((p.name.clone(), br.point, 0.0));
             point_rows.push((p.name.clone(), br.rows.clone()));
-        } else {
-            let x = [
-                p.x_mm.unwrap_or(0.0),
-                p.y_mm.unwrap_or(0.0),
-                p.z_mm.unwrap_or(0.0),
-            ]
-            .map(|v| v * 1e-3);
+        } else if let PointAt::Nearest(x) = p.at {
             let (node, dist) = h.nearest_node(x);
             point_nodes.push((p.name.clone(), h.mesh.nodes[node], dist));
             point_rows.push((p.name.clone(), h.node_rows(node)));
@@ -474,7 +389,8 @@ pub fn housing_response(
     for (pi, (name, _)) in point_rows.iter().enumerate() {
         for (d, dc) in ['x', 'y', 'z'].iter().enumerate() {
             let o = 3 * pi + d;
-            let (fr, am) = amplitude_spectrum(&tr.u[o], dt);
+            let sp = herringbone_analysis::spectrum(&tr.u[o], 1.0 / dt)?;
+            let (fr, am) = (sp.frequency_hz, sp.amplitude);
             let mut dom = 0.0;
             let mut best = -1.0;
             for k in 1..am.len() {
@@ -607,7 +523,6 @@ pub fn housing_response(
             .collect();
         stress_snapshots.push((time[j], vm));
     }
-    let _ = peak;
     Ok(ResponseResult {
         time,
         dt,
@@ -620,262 +535,162 @@ pub fn housing_response(
     })
 }
 
-/// One shaft output channel: a disk or bearing node, one direction.
-pub struct ShaftChannel {
-    pub name: String,
-    pub direction: char,
-    /// Displacement history (m; empty for a harmonic-only run).
-    pub displacement: Vec<f64>,
-    /// Bearing force on the housing k u + c u̇ (N; bearings only).
-    pub reaction: Vec<f64>,
-    /// Steady-state displacement amplitude at h·f_m, h = 1..H (m).
-    pub harmonic_displacement_m: Vec<f64>,
-    /// Steady-state bearing force amplitude at h·f_m (N; bearings only).
-    pub harmonic_reaction_n: Vec<f64>,
-    pub is_bearing: bool,
+
+/// The mesh as a grid for the files.
+pub fn grid(h: &Housing) -> Grid {
+    Grid {
+        points: h.mesh.nodes.clone(),
+        nodes_per_cell: h.mesh.kind.nodes(),
+        connectivity: h.mesh.elements.clone(),
+    }
 }
 
-pub struct ShaftResponse {
-    pub shaft: String,
-    pub load_node_position: f64,
-    pub time: Vec<f64>,
-    pub dt: f64,
-    pub force: Vec<f64>,
-    pub channels: Vec<ShaftChannel>,
-    pub mesh_frequency_hz: Option<f64>,
-}
-
-/// Forced response of a shaft to a force F(t)·e at a disk or bearing node, by
-/// modal superposition (same integrator, damping and optional residual
-/// flexibility as the housing). Bearing forces on the housing are
-/// k_d u_d + c_d u̇_d per direction at the bearing node (the bearing dampers
-/// act there; in the modal equations damping is the modal ratio only).
-/// `force`: (time, F) from a CSV, or None for a harmonic-only run
-/// (`load.harmonic_force`).
-pub fn shaft_response(
-    sm: &ShaftModal,
-    sc: &ShaftCase,
-    rc: &ResponseCase,
-    load: &crate::config::ShaftLoad,
-    force: Option<(&[f64], &[f64])>,
-) -> Result<ShaftResponse> {
-    use crate::beam::Shaft;
-    let model = &sm.model;
-    let modes = &sm.modes;
-    let n = model.k.n;
-    let nm = modes.count();
-    let shaft = &sc.shaft;
-    let node_of = |name: &str| -> Option<usize> {
-        shaft
-            .disks
-            .iter()
-            .find(|d| d.name == name)
-            .map(|d| d.position)
-            .or_else(|| {
-                shaft
-                    .bearings
-                    .iter()
-                    .find(|b| b.name == name)
-                    .map(|b| b.position)
-            })
-            .map(|p| Shaft::node_at(&model.z, p))
+/// The housing part of the modal summary, and the mode shapes on the mesh.
+pub fn modal_summary(hm: &HousingModal) -> (HousingModalSummary, HousingModalData) {
+    let h = &hm.housing;
+    let n = hm.modes.count();
+    let modes: Vec<HousingMode> = (0..n)
+        .map(|k| {
+            let eff = hm.effective_mass[k];
+            let bearing_displacements: BTreeMap<String, [f64; 3]> = h
+                .bearings
+                .iter()
+                .map(|b| (b.name.clone(), observe(&b.rows, hm.modes.vector(k))))
+                .collect();
+            HousingMode {
+                frequency_hz: hm.modes.frequency_hz(k),
+                kind: housing_kind(&eff, &hm.total_mass),
+                shape: HousingShape {
+                    effective_mass_kg: Xyz {
+                        x: eff[0],
+                        y: eff[1],
+                        z: eff[2],
+                    },
+                    bearing_displacements,
+                    normalisation: "mass (phi^T M phi = 1 kg m^2)".to_string(),
+                },
+            }
+        })
+        .collect();
+    let summary = HousingModalSummary {
+        natural_frequencies_hz: modes.iter().map(|m| m.frequency_hz).collect(),
+        modes,
+        nodes: h.mesh.nodes.len(),
+        elements: h.mesh.element_count(),
+        element: if h.mesh.kind == TetKind::Tet10 {
+            "tet10"
+        } else {
+            "tet4"
+        }
+        .to_string(),
+        dofs: h.map.n,
+        mass_kg: h.volume * h.material.density,
+        lanczos_steps: hm.modes.lanczos_steps,
+        orthogonality_error: hm.modes.orthogonality_error,
+        assembly_time_s: hm.assembly_s,
+        eigen_time_s: hm.eigen_s,
     };
-    let at = node_of(&load.at).ok_or_else(|| {
-        let names: Vec<&str> = shaft
-            .disks
-            .iter()
-            .map(|d| d.name.as_str())
-            .chain(shaft.bearings.iter().map(|b| b.name.as_str()))
-            .collect();
+    let data = HousingModalData {
+        free_mass_kg: hm.total_mass,
+        element_kind: format!("{:?}", h.mesh.kind),
+        grid: grid(h),
+        mode_displacements: (0..n)
+            .map(|k| nodal_displacements(h, hm.modes.vector(k)))
+            .collect(),
+    };
+    (summary, data)
+}
+
+/// The housing's response to the bearing forces of `rc.forces_csv`: the CSV is
+/// read first, then the housing meshed, its modes computed and the response
+/// superposed.
+pub(super) fn response_outcome(hc: &HousingCase, rc: &ResponseCase) -> Result<ResponseOutcome> {
+    let csv = rc.forces_csv.clone().ok_or_else(|| {
         Error::input(
-            "response.force_at",
-            format!("\"{}\"", load.at),
-            format!(
-                "a disk or bearing of shaft \"{}\": {}",
-                shaft.name,
-                names.join(", ")
-            ),
+            "response.forces_csv",
+            "<missing>",
+            "a bearing-force CSV (or --forces CSV)",
         )
     })?;
-    let mut fvec = vec![0.0; n];
-    for d in 0..3 {
-        fvec[6 * at + d] = load.direction[d];
-    }
-    let inputs = vec![(0..nm)
-        .map(|k| dot3(modes.vector(k), &fvec))
-        .collect::<Vec<f64>>()];
-    // Output DOFs: every disk, then every bearing, x, y, z.
-    let mut outs: Vec<(String, usize, bool, usize)> = Vec::new(); // (name, node, bearing?, index)
-    for d in &shaft.disks {
-        outs.push((
-            d.name.clone(),
-            Shaft::node_at(&model.z, d.position),
-            false,
-            0,
-        ));
-    }
-    for (bi, b) in shaft.bearings.iter().enumerate() {
-        outs.push((
-            b.name.clone(),
-            Shaft::node_at(&model.z, b.position),
-            true,
-            bi,
-        ));
-    }
-    let out_dofs: Vec<usize> = outs
+    let names: Vec<String> = hc.bearings.iter().map(|b| b.0.clone()).collect();
+    let forces = crate::config::read_forces(&csv, &names)?;
+    let hm = housing_modal(hc)?;
+    let r = housing_response(&hm, rc, &forces)?;
+    let nm = hm.modes.count();
+    let points = r
+        .channels
         .iter()
-        .flat_map(|o| (0..3).map(move |d| 6 * o.1 + d))
+        .map(|c| PointResponse {
+            point: c.point.clone(),
+            direction: c.direction.to_string(),
+            peak_displacement_um: peak(&c.displacement) * 1e6,
+            peak_velocity_um_s: peak(&c.velocity) * 1e6,
+            peak_acceleration_m_s2: peak(&c.acceleration),
+            dominant_frequency_hz: c.dominant_frequency_hz,
+            spectrum_amplitude_at_mesh_frequency_um: c.spectrum_at_mesh_m * 1e6,
+            harmonic_amplitude_um: c.harmonic_amplitude_m.iter().map(|a| a * 1e6).collect(),
+        })
         .collect();
-    let outputs: Vec<Vec<f64>> = out_dofs
+    let hot_spots = r
+        .hot_spots
         .iter()
-        .map(|&i| (0..nm).map(|k| modes.vector(k)[i]).collect())
+        .map(|h| crate::outcome::HotSpot {
+            element: h.element,
+            x_mm: h.centroid[0] * 1e3,
+            y_mm: h.centroid[1] * 1e3,
+            z_mm: h.centroid[2] * 1e3,
+            max_von_mises_mpa: h.max_von_mises_pa * 1e-6,
+            time_s: h.time_s,
+            near: h.nearest_group.clone(),
+        })
         .collect();
-    let residual = if rc.residual_flexibility {
-        let r = crate::eigen::residual_flexibility(&model.k, &model.m, modes, &[fvec.clone()])?;
-        out_dofs.iter().map(|&i| vec![r[0][i]]).collect()
-    } else {
-        Vec::new()
+    let point_locations = r
+        .point_nodes
+        .iter()
+        .map(|(n, x, d)| PointLocation {
+            name: n.clone(),
+            x_mm: x[0] * 1e3,
+            y_mm: x[1] * 1e3,
+            z_mm: x[2] * 1e3,
+            distance_mm: d * 1e3,
+        })
+        .collect();
+    let summary = HousingResponseSummary {
+        modes: nm,
+        natural_frequencies_hz: (0..nm).map(|k| hm.modes.frequency_hz(k)).collect(),
+        dofs: hm.housing.map.n,
+        samples: r.time.len(),
+        time_step_s: r.dt,
+        points,
+        point_locations,
+        hot_spots,
+        mesh_frequency_hz: r.mesh_frequency_hz,
     };
-    let (omega, zeta) = modal_omega_zeta(modes, rc);
-    let basis = ModalBasis {
-        omega,
-        zeta,
-        inputs,
-        outputs,
-        residual,
+    let mut cell_scalars = vec![("max_von_mises_pa".to_string(), r.max_von_mises)];
+    for (t, s) in r.stress_snapshots {
+        cell_scalars.push((format!("von_mises_pa_t{t:.5}"), s));
+    }
+    let data = HousingResponseData {
+        time: r.time,
+        channels: r
+            .channels
+            .into_iter()
+            .map(|c| ChannelSeries {
+                point: c.point,
+                direction: c.direction,
+                displacement: c.displacement,
+                velocity: c.velocity,
+                acceleration: c.acceleration,
+                spectrum_hz: c.spectrum_hz,
+                spectrum_m: c.spectrum_m,
+            })
+            .collect(),
+        mesh_frequency_hz: r.mesh_frequency_hz,
+        grid: grid(&hm.housing),
+        cell_scalars,
     };
-    // Time response (CSV force): uniform resampling, from rest at the CSV's
-    // first sample, then the window [t_start, t_end].
-    let (mut time, mut dt, mut fwin) = (Vec::new(), 0.0, Vec::new());
-    let mut tr_u: Vec<Vec<f64>> = vec![Vec::new(); out_dofs.len()];
-    let mut tr_v: Vec<Vec<f64>> = vec![Vec::new(); out_dofs.len()];
-    if let Some((t, f)) = force {
-        let nsrc = t.len();
-        let (t_first, t_last) = (t[0], t[nsrc - 1]);
-        let t0 = rc.t_start.unwrap_or(t_first).max(t_first);
-        let t1 = rc.t_end.unwrap_or(t_last).min(t_last);
-        if !(t1 > t0) {
-            return Err(Error::input(
-                "response.t_start_s",
-                t0,
-                format!("the window must lie inside the CSV's time range [{t_first}, {t_last}]"),
-            ));
-        }
-        let dt_src = (t_last - t_first) / (nsrc - 1) as f64;
-        let nt = (((t1 - t0) / dt_src).round() as usize + 1).max(4);
-        dt = (t1 - t0) / (nt - 1) as f64;
-        let nlead = ((t0 - t_first) / dt).floor().max(0.0) as usize;
-        let interp = |x: f64| -> f64 {
-            let i = t.partition_point(|&s| s <= x).clamp(1, nsrc - 1);
-            let s = ((x - t[i - 1]) / (t[i] - t[i - 1])).clamp(0.0, 1.0);
-            f[i - 1] + s * (f[i] - f[i - 1])
-        };
-        let series: Vec<f64> = (0..nlead + nt)
-            .map(|j| interp(t0 + dt * (j as f64 - nlead as f64)))
-            .collect();
-        let mut tr = basis.time_response(std::slice::from_ref(&series), dt);
-        for v in [&mut tr.u, &mut tr.v] {
-            for s in v.iter_mut() {
-                s.drain(..nlead);
-            }
-        }
-        tr_u = tr.u;
-        tr_v = tr.v;
-        fwin = series[nlead..].to_vec();
-        time = (0..nt).map(|j| t0 + dt * j as f64).collect();
-    }
-    // Steady-state harmonics.
-    let fm = rc.mesh_frequency_hz;
-    let nh = if load.harmonic_force.is_some() {
-        1
-    } else if fm.is_some() && force.is_some() {
-        rc.harmonics
-    } else {
-        0
-    };
-    let mut harm: Vec<Vec<(f64, f64)>> = Vec::new(); // [h][o]
-    let mut omegas = Vec::new();
-    if let Some(f) = fm {
-        for hh in 1..=nh {
-            let om = 2.0 * std::f64::consts::PI * f * hh as f64;
-            let fh = match load.harmonic_force {
-                Some(a) => (a, 0.0),
-                None => fourier_amplitude(&fwin, dt, om),
-            };
-            harm.push(basis.harmonic(&[fh], om));
-            omegas.push(om);
-        }
-    }
-    let mut channels = Vec::new();
-    for (oi, (name, _node, is_bearing, bi)) in outs.iter().enumerate() {
-        for (d, dc) in ['x', 'y', 'z'].iter().enumerate() {
-            let o = 3 * oi + d;
-            let (kd, cd) = if *is_bearing {
-                let b = &shaft.bearings[*bi];
-                (b.stiffness[d], b.damping[d])
-            } else {
-                (0.0, 0.0)
-            };
-            let reaction: Vec<f64> = if *is_bearing {
-                tr_u[o]
-                    .iter()
-                    .zip(&tr_v[o])
-                    .map(|(u, v)| kd * u + cd * v)
-                    .collect()
-            } else {
-                Vec::new()
-            };
-            let hd: Vec<f64> = harm.iter().map(|h| h[o].0.hypot(h[o].1)).collect();
-            let hr: Vec<f64> = if *is_bearing {
-                harm.iter()
-                    .zip(&omegas)
-                    .map(|(h, om)| {
-                        // (k + iΩc)(ur + i ui)
-                        let (ur, ui) = h[o];
-                        (kd * ur - om * cd * ui).hypot(kd * ui + om * cd * ur)
-                    })
-                    .collect()
-            } else {
-                Vec::new()
-            };
-            channels.push(ShaftChannel {
-                name: name.clone(),
-                direction: *dc,
-                displacement: tr_u[o].clone(),
-                reaction,
-                harmonic_displacement_m: hd,
-                harmonic_reaction_n: hr,
-                is_bearing: *is_bearing,
-            });
-        }
-    }
-    Ok(ShaftResponse {
-        shaft: shaft.name.clone(),
-        load_node_position: model.z[at],
-        time,
-        dt,
-        force: fwin,
-        channels,
-        mesh_frequency_hz: fm,
+    Ok(ResponseOutcome {
+        summary: ResponseSummary::Housing(summary),
+        data: ResponseData::Housing(data),
     })
-}
-
-fn dot3(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
-}
-
-/// Natural circular frequencies ω_k = √max(λ_k, 0) (rigid-body modes at 0) and the
-/// modal damping ratios of the response case for them.
-fn modal_omega_zeta(modes: &Modes, rc: &ResponseCase) -> (Vec<f64>, Vec<f64>) {
-    let omega: Vec<f64> = modes
-        .eigenvalues
-        .iter()
-        .map(|l| l.max(0.0).sqrt())
-        .collect();
-    let zeta = omega
-        .iter()
-        .enumerate()
-        .map(|(k, &w)| rc.damping.ratio(k, w))
-        .collect();
-    (omega, zeta)
 }
