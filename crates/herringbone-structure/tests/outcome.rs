@@ -97,7 +97,7 @@ fn gmsh_available() -> bool {
         .unwrap_or(false)
 }
 
-/// The housing of examples/housing/housing.geo, coarse (150 mm, tet4): modal and
+/// The housing of examples/housing/housing.geo, coarse (150 mm, tet10): modal and
 /// response outcomes round-trip.
 #[test]
 fn housing_outcomes_round_trip() {
@@ -126,7 +126,7 @@ fn housing_outcomes_round_trip() {
     }
     std::fs::write(dir.join("bearing_forces.csv"), s).unwrap();
     let text = format!(
-        "[housing]\ngeo = \"{}\"\nmesh_size_mm = 150.0\nelement_order = 1\nyoungs_modulus_gpa = 130.0\n\
+        "[housing]\ngeo = \"{}\"\nmesh_size_mm = 150.0\nelement_order = 2\nyoungs_modulus_gpa = 130.0\n\
          poisson_ratio = 0.25\ndensity_kg_m3 = 7300.0\nclamped = [\"bolt_holes\"]\nmodes = 4\n\
          [response]\nforces_csv = \"bearing_forces.csv\"\nmesh_frequency_hz = {fm}\nstress_times_s = [0.005]\n\
          points = [{{ name = \"A\", group = \"pinion_a\" }}, {{ name = \"B\", x_mm = 340.0, y_mm = 100.0, z_mm = 320.0 }}]\n",
@@ -140,7 +140,7 @@ fn housing_outcomes_round_trip() {
     assert!(matches!(o.summary.modes[0], StructureMode::Housing(_)));
     let h = o.housing.as_ref().unwrap();
     assert_eq!(h.mode_displacements.len(), 4);
-    assert_eq!(h.grid.nodes_per_cell, 4);
+    assert_eq!(h.grid.nodes_per_cell, 10);
     assert_eq!(round_trip(&o), o);
     assert_eq!(round_trip(&o.summary), o.summary);
 
