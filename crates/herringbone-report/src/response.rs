@@ -153,7 +153,10 @@ fn write_housing(dir: &Path, d: &HousingResponseData) -> Result<()> {
     write_csv(&dir.join("response.csv"), &hr, &cols)?;
     let mut pd = LinePlot::new("housing displacement", "time (s)", "displacement (um)");
     let mut ps = LinePlot::new("displacement spectrum", "frequency (Hz)", "amplitude (um)");
-    let fmax = d.mesh_frequency_hz.map(|f| 4.0 * f).unwrap_or(f64::INFINITY);
+    let fmax = d
+        .mesh_frequency_hz
+        .map(|f| 4.0 * f)
+        .unwrap_or(f64::INFINITY);
     for c in d.channels.iter().filter(|c| c.direction != 'z') {
         let u: Vec<f64> = c.displacement.iter().map(|v| v * 1e6).collect();
         pd.line(&format!("{} {}", c.point, c.direction), &d.time, &u);
@@ -210,7 +213,11 @@ fn write_shaft(dir: &Path, d: &ShaftResponseData) -> Result<()> {
         .iter()
         .filter(|c| c.is_bearing && c.direction != 'z')
     {
-        pd.line(&format!("{} f{}", c.name, c.direction), &d.time, &c.reaction);
+        pd.line(
+            &format!("{} f{}", c.name, c.direction),
+            &d.time,
+            &c.reaction,
+        );
     }
     pd.write_svg(&dir.join("shaft_bearing_forces.svg"))
 }

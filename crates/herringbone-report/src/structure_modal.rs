@@ -21,7 +21,13 @@ pub fn text(o: &StructureModalOutcome) -> String {
             s.modes.len()
         );
         for (k, m) in s.modes.iter().enumerate() {
-            let _ = writeln!(text, "  {:>3}  {:>10.2} Hz  {}", k + 1, m.frequency_hz, m.kind);
+            let _ = writeln!(
+                text,
+                "  {:>3}  {:>10.2} Hz  {}",
+                k + 1,
+                m.frequency_hz,
+                m.kind
+            );
         }
     }
     if let (Some(h), Some(d)) = (&o.summary.housing, &o.housing) {
@@ -66,9 +72,21 @@ pub fn write(dir: &Path, o: &StructureModalOutcome) -> Result<()> {
         let n = h.modes.len();
         let idx: Vec<f64> = (1..=n).map(|i| i as f64).collect();
         let fr: Vec<f64> = h.modes.iter().map(|m| m.frequency_hz).collect();
-        let ex: Vec<f64> = h.modes.iter().map(|m| m.shape.effective_mass_kg.x).collect();
-        let ey: Vec<f64> = h.modes.iter().map(|m| m.shape.effective_mass_kg.y).collect();
-        let ez: Vec<f64> = h.modes.iter().map(|m| m.shape.effective_mass_kg.z).collect();
+        let ex: Vec<f64> = h
+            .modes
+            .iter()
+            .map(|m| m.shape.effective_mass_kg.x)
+            .collect();
+        let ey: Vec<f64> = h
+            .modes
+            .iter()
+            .map(|m| m.shape.effective_mass_kg.y)
+            .collect();
+        let ez: Vec<f64> = h
+            .modes
+            .iter()
+            .map(|m| m.shape.effective_mass_kg.z)
+            .collect();
         write_csv(
             &dir.join("housing_modes.csv"),
             &[

@@ -541,19 +541,18 @@ pub fn response(raw: &RawResponse, case_file: &str) -> Result<ResponseCase> {
     };
     let mut points = Vec::with_capacity(raw.points.len());
     for (i, p) in raw.points.iter().enumerate() {
-        let at = match (p.x_mm, p.y_mm, p.z_mm, &p.group) {
-            (Some(x), Some(y), Some(z), None) => PointAt::Nearest([x, y, z].map(|v| v * 1e-3)),
-            (_, _, _, Some(g)) if p.x_mm.is_none() || p.y_mm.is_none() || p.z_mm.is_none() => {
-                PointAt::Group(g.clone())
-            }
-            _ => {
-                return Err(Error::input(
+        let at =
+            match (p.x_mm, p.y_mm, p.z_mm, &p.group) {
+                (Some(x), Some(y), Some(z), None) => PointAt::Nearest([x, y, z].map(|v| v * 1e-3)),
+                (_, _, _, Some(g)) if p.x_mm.is_none() || p.y_mm.is_none() || p.z_mm.is_none() => {
+                    PointAt::Group(g.clone())
+                }
+                _ => return Err(Error::input(
                     format!("response.points[{i}]"),
                     &p.name,
                     "either x_mm, y_mm, z_mm (nearest node) or group (a bearing reference point)",
-                ))
-            }
-        };
+                )),
+            };
         points.push(ResponsePoint {
             name: p.name.clone(),
             at,

@@ -12,9 +12,9 @@ use crate::eigen::{lowest_modes, EigenOptions, Modes};
 use crate::housing::Housing;
 use crate::msh;
 use crate::outcome::{
-    ChannelSeries, Grid, HousingModalData, HousingModalSummary, HousingMode,
-    HousingResponseData, HousingResponseSummary, HousingShape, PointLocation, PointResponse,
-    ResponseData, ResponseOutcome, ResponseSummary, Xyz,
+    ChannelSeries, Grid, HousingModalData, HousingModalSummary, HousingMode, HousingResponseData,
+    HousingResponseSummary, HousingShape, PointLocation, PointResponse, ResponseData,
+    ResponseOutcome, ResponseSummary, Xyz,
 };
 use crate::response::{fourier_amplitude, ModalBasis};
 use crate::sparse::Term;
@@ -534,7 +534,6 @@ pub fn housing_response(
         point_nodes,
     })
 }
-
 
 /// The mesh as a grid for the files.
 pub fn grid(h: &Housing) -> Grid {

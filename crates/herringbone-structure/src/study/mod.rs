@@ -20,7 +20,9 @@ pub use shaft::{shaft_modal, shaft_response, ShaftChannel, ShaftModal, ShaftResp
 
 use crate::config::{ResponseCase, StructureCase};
 use crate::eigen::Modes;
-use crate::outcome::{ResponseOutcome, StructureModalOutcome, StructureModalSummary, StructureMode};
+use crate::outcome::{
+    ResponseOutcome, StructureModalOutcome, StructureModalSummary, StructureMode,
+};
 use herringbone_core::{Error, Result};
 use std::path::Path;
 
@@ -64,7 +66,11 @@ pub fn modal(case: &StructureCase) -> Result<StructureModalOutcome> {
     let (natural_frequencies_hz, modes, model) = match (&housing_summary, shafts.first()) {
         (Some(h), _) => (
             h.natural_frequencies_hz.clone(),
-            h.modes.iter().cloned().map(StructureMode::Housing).collect(),
+            h.modes
+                .iter()
+                .cloned()
+                .map(StructureMode::Housing)
+                .collect(),
             "housing",
         ),
         (None, Some(s)) => (

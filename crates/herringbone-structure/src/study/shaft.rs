@@ -288,7 +288,6 @@ fn dot3(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
-
 /// A shaft's part of the modal summary: frequencies, kinds and mode shapes
 /// scaled to a largest component of 1.
 pub fn modal_summary(s: &ShaftModal) -> ShaftModalSummary {
