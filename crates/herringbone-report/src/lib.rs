@@ -14,6 +14,9 @@ pub mod lumped_modal;
 pub mod simulate;
 pub mod startup;
 pub mod sweep;
+pub mod response;
+pub mod structure_modal;
+pub mod vtu;
 
 use herringbone_core::{Error, Result};
 use std::io::Write;

@@ -66,6 +66,10 @@ pub enum Outcome {
     /// `sweep`: a study over case keys.
     Sweep(Box<crate::sweep::SweepOutcome>),
     // ---- variants: structure modal, response (helper D) ----
+    /// Shaft and housing modes (`modal` on a case with `[[shaft]]`/`[housing]`).
+    StructureModal(herringbone_structure::StructureModalOutcome),
+    /// Forced response of the housing or a shaft.
+    Response(herringbone_structure::ResponseOutcome),
 }
 
 /// Progress of a long run: `(what, done, total)`.
@@ -93,7 +97,6 @@ pub fn run(inputs: &Inputs, analysis: &Analysis) -> Result<Outcome> {
 /// [`run`] with a progress callback (multibody integration, sweep points).
 pub fn run_with(inputs: &Inputs, analysis: &Analysis, progress: Progress) -> Result<Outcome> {
     match analysis {
-        // ---- arms: each helper replaces its own ----
         Analysis::Geometry => Ok(Outcome::Geometry(Box::new(
             herringbone_geometry::GeometryOutcome::new(inputs.pair()?),
         ))),
@@ -125,62 +128,45 @@ pub fn run_with(inputs: &Inputs, analysis: &Analysis, progress: Progress) -> Res
                 )?,
             )))
         }
-        // lumped simulate, lumped modal (helper B)
-        Analysis::Simulate if inputs.multibody.is_none() => {
-            crate::pipeline::simulate_inputs(inputs).map(Outcome::Simulate)
+        Analysis::Simulate => match &inputs.multibody {
+            Some(cfg) => {
+                let o = herringbone_multibody::simulate(inputs.pair()?, cfg, |t, end| {
+                    progress("multibody", t, end)
+                })?;
+                Ok(Outcome::Startup(Box::new(o)))
+            }
+            None => crate::pipeline::simulate_inputs(inputs).map(Outcome::Simulate),
+        },
+        Analysis::Modal if inputs.structure.has_structure() => {
+            herringbone_structure::study::modal(&inputs.structure).map(Outcome::StructureModal)
         }
-        Analysis::Modal if !has_structure(inputs) => {
-            crate::pipeline::lumped_modal_inputs(inputs).map(Outcome::LumpedModal)
+        Analysis::Modal => crate::pipeline::lumped_modal_inputs(inputs).map(Outcome::LumpedModal),
+        Analysis::Response { forces } => {
+            herringbone_structure::study::response(&inputs.structure, forces.as_deref())
+                .map(Outcome::Response)
         }
-        Analysis::Simulate => simulate(inputs, progress),
         Analysis::Sweep(spec) => Ok(Outcome::Sweep(Box::new(crate::sweep::run(inputs, spec)?))),
-        other => Err(Error::input(
-            "<command>",
-            format!("{other:?}"),
-            "not available in this build",
-        )),
     }
 }
 
-/// True if `modal` of this case is the structure's (`[[shaft]]`/`[housing]`).
-fn has_structure(inputs: &Inputs) -> bool {
-    ["shaft", "housing"]
-        .iter()
-        .any(|s| inputs.case.has_section(s).unwrap_or(false))
-/// `simulate`: the multibody start-up when the case asks for it, else the lumped models.
-fn simulate(inputs: &Inputs, progress: Progress) -> Result<Outcome> {
-    if let Some(cfg) = &inputs.multibody {
-        let o = herringbone_multibody::simulate(inputs.pair()?, cfg, |t, end| {
-            progress("multibody", t, end)
-        })?;
-        return Ok(Outcome::Startup(Box::new(o)));
-    }
-    // ---- lumped branch (helper B) ----
-    Err(Error::input(
-        "model.kind",
-        "<lumped>",
-        "not available in this build",
-    ))
-}
-/// JSON of a summary (serde), errors as I/O errors naming `what`.
-fn summary_json<T: Serialize>(what: &str, s: &T) -> Result<serde_json::Value> {
-    serde_json::to_value(s).map_err(|e| Error::io(what, e))
+/// The JSON value of a summary.
+fn summary_json<T: Serialize>(summary: &T) -> Result<serde_json::Value> {
+    serde_json::to_value(summary).map_err(|e| Error::io("<summary>", e))
 }
 
 impl Outcome {
     /// The JSON object of this outcome (what `--json` prints), with `schema_version`.
     pub fn to_json(&self) -> Result<serde_json::Value> {
-        let json = |r: serde_json::Result<serde_json::Value>| {
-            r.map_err(|e| Error::solver(0.0, &[], format!("result not serialisable: {e}")))
-        };
         let v: Result<serde_json::Value> = match self {
-            Outcome::Geometry(o) => json(serde_json::to_value(&o.summary)),
-            Outcome::Stiffness(o) => json(serde_json::to_value(&o.summary)),
-            Outcome::Impact(o) => json(serde_json::to_value(&o.summary)),
+            Outcome::Geometry(o) => summary_json(&o.summary),
+            Outcome::Stiffness(o) => summary_json(&o.summary),
+            Outcome::Impact(o) => summary_json(&o.summary),
             Outcome::Simulate(o) => o.to_json(),
-            Outcome::LumpedModal(o) => to_value(&o.summary),
-            Outcome::Startup(o) => summary_json("<startup summary>", &o.summary),
-            Outcome::Sweep(o) => summary_json("<sweep summary>", &o.summary),
+            Outcome::LumpedModal(o) => summary_json(&o.summary),
+            Outcome::Startup(o) => summary_json(&o.summary),
+            Outcome::Sweep(o) => summary_json(&o.summary),
+            Outcome::StructureModal(o) => summary_json(&o.summary),
+            Outcome::Response(o) => summary_json(&o.summary),
         };
         let mut v = v?;
         if let serde_json::Value::Object(m) = &mut v {
@@ -200,23 +186,30 @@ impl Outcome {
             Outcome::LumpedModal(o) => herringbone_report::lumped_modal::text(o),
             Outcome::Startup(o) => herringbone_report::startup::text(o),
             Outcome::Sweep(o) => herringbone_report::sweep::text(o),
+            Outcome::StructureModal(o) => herringbone_report::structure_modal::text(o),
+            Outcome::Response(o) => herringbone_report::response::text(o),
         }
     }
 
-    /// Write every file of this outcome (CSV, SVG, `summary.json`) into `dir`.
+    /// Write every file of this outcome (CSV, SVG, `summary.json`) into `dir`;
+    /// `summary.json` is [`Outcome::to_json`] (with `schema_version`), the same
+    /// object `--json` prints.
     pub fn write(&self, dir: &Path) -> Result<()> {
+        self.write_files(dir)?;
+        herringbone_report::write_json(&dir.join("summary.json"), &self.to_json()?)
+    }
+
+    fn write_files(&self, dir: &Path) -> Result<()> {
         match self {
             Outcome::Geometry(o) => herringbone_report::geometry::write(dir, o),
             Outcome::Stiffness(o) => herringbone_report::stiffness::write(dir, o),
             Outcome::Impact(o) => herringbone_report::impact::write(dir, o),
             Outcome::Simulate(o) => herringbone_report::simulate::write(dir, o),
             Outcome::LumpedModal(o) => herringbone_report::lumped_modal::write(dir, o),
-            Outcome::Startup(o) => {
-                herringbone_report::startup::write(dir, o)?;
-                // With `schema_version`.
-                herringbone_report::write_json(&dir.join("summary.json"), &self.to_json()?)
-            }
+            Outcome::Startup(o) => herringbone_report::startup::write(dir, o),
             Outcome::Sweep(o) => herringbone_report::sweep::write(dir, o),
+            Outcome::StructureModal(o) => herringbone_report::structure_modal::write(dir, o),
+            Outcome::Response(o) => herringbone_report::response::write(dir, o),
         }
     }
 
@@ -229,11 +222,7 @@ impl Outcome {
             Outcome::LumpedModal(o) => o.warnings.clone(),
             Outcome::Startup(o) => o.warnings.clone(),
             Outcome::Sweep(_) => Vec::new(),
+            Outcome::StructureModal(_) | Outcome::Response(_) => Vec::new(),
         }
     }
-}
-
-/// Serialise a summary.
-fn to_value<T: Serialize>(v: &T) -> Result<serde_json::Value> {
-    serde_json::to_value(v).map_err(|e| Error::io("<summary>", e))
 }

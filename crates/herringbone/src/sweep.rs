@@ -205,11 +205,13 @@ pub fn poincare_tail(delta: &[f64], samples_per_period: usize) -> Vec<f64> {
 
 /// The Poincaré section a point's outcome contributes to the bifurcation diagram.
 fn poincare_of(outcome: &Outcome) -> Vec<f64> {
-    // MERGE (helper B's lumped outcome): add
-    //   Outcome::Simulate(s) => poincare_tail(&s.record.delta[0], s.settings.samples_per_period as usize),
-    // A multibody start-up has no mesh-period section.
     match outcome {
-        Outcome::Startup(_) | Outcome::Sweep(_) => Vec::new(),
+        Outcome::Simulate(s) => {
+            poincare_tail(&s.record.delta[0], s.settings.samples_per_period as usize)
+        }
+        // A multibody start-up has no mesh-period section; other analyses are not
+        // swept through `simulate`.
+        _ => Vec::new(),
     }
 }
 
@@ -217,13 +219,6 @@ fn poincare_of(outcome: &Outcome) -> Vec<f64> {
 fn run_point(case: &Case, a: &[(String, f64)]) -> Result<(Value, Vec<f64>)> {
     let c = Case::from_text(apply(case, a)?, &case.file)?;
     let inputs = Inputs::from_case(&c)?;
-    if inputs.multibody.is_none() {
-        // TEMPORARY until helper B's `Outcome::Simulate` lands in `run`: the lumped
-        // pipeline directly. At merge delete this block (and `pipeline` use).
-        let out = crate::pipeline::simulate(&c)?;
-        let spp = out.settings.samples_per_period as usize;
-        return Ok((out.to_json()?, poincare_tail(&out.record.delta[0], spp)));
-    }
     let outcome = crate::run::run(&inputs, &Analysis::Simulate)?;
     let mut v = outcome.to_json()?;
     if let Value::Object(m) = &mut v {
