@@ -59,7 +59,7 @@ pub fn finish(
     for w in &inputs.warnings {
         eprintln!("warning: {w}");
     }
-    let outcome = herringbone::run(inputs, analysis)?;
+    let outcome = run_with_bar(inputs, analysis)?;
     for w in outcome.warnings() {
         eprintln!("warning: {w}");
     }
@@ -70,6 +70,38 @@ pub fn finish(
         json: outcome.to_json()?,
         text: outcome.text(),
     })
+}
+
+/// [`herringbone::run_with`], drawing a progress bar on stderr (hidden when stderr
+/// is not a terminal) once the run reports progress (the multibody integration).
+fn run_with_bar(
+    inputs: &herringbone::Inputs,
+    analysis: &herringbone::Analysis,
+) -> Result<herringbone::Outcome, Error> {
+    let mut bar: Option<indicatif::ProgressBar> = None;
+    let mut last = 0u64;
+    let outcome = herringbone::run_with(inputs, analysis, &mut |what, t, end| {
+        let b = bar.get_or_insert_with(|| {
+            let b = indicatif::ProgressBar::new(1000);
+            let template =
+                format!("{what} {{bar:40}} {{percent:>3}}% t = {{msg}} s  ({{elapsed}})");
+            b.set_style(
+                indicatif::ProgressStyle::with_template(&template)
+                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            );
+            b
+        });
+        let p = ((t / end).clamp(0.0, 1.0) * 1000.0) as u64;
+        if p > last {
+            last = p;
+            b.set_position(p);
+            b.set_message(format!("{t:.4}"));
+        }
+    });
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    outcome
 }
 
 /// True if the command line asked for `--json`.

@@ -56,22 +56,8 @@ fn run(cli: Cli) -> Result<Output, Error> {
         Command::Geometry(a) => cmd::geometry::run(&load(&a.case)?, &a),
         Command::Stiffness(a) => cmd::stiffness::run(&load(&a.common.case)?, &a),
         Command::Impact(a) => cmd::impact::run(&load(&a.case)?, &a),
-        Command::Simulate(a) => {
-            let case = load(&a.common.case)?;
-            if case.get_str("model.kind")?.as_deref() == Some("multibody") {
-                cmd::simulate_multibody::run(&case, &a)
-            } else {
-                cmd::simulate::run(&case, &a)
-            }
-        }
-        Command::Modal(a) => {
-            let case = load(&a.common.case)?;
-            if case.has_section("shaft")? || case.has_section("housing")? {
-                cmd::modal_structure::run(&case, &a)
-            } else {
-                cmd::modal::run(&case, &a)
-            }
-        }
+        Command::Simulate(a) => cmd::simulate::run(&load(&a.common.case)?, &a),
+        Command::Modal(a) => cmd::modal::run(&load(&a.common.case)?, &a),
         Command::Response(a) => cmd::response::run(&load(&a.common.case)?, &a),
         Command::Sweep(a) => cmd::sweep::run(&a),
     }

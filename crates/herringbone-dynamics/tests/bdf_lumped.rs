@@ -119,7 +119,8 @@ fn bdf_rejects_switching_location_naming_both_keys() {
         "method = \"dp54\"",
         "method = \"bdf\"\nlocate_switching = true",
     );
-    let e = herringbone_dynamics::DynamicsSettings::from_case(&text, "bdf_located.toml").unwrap_err();
+    let e =
+        herringbone_dynamics::DynamicsSettings::from_case(&text, "bdf_located.toml").unwrap_err();
     assert!(e.to_string().contains("run.locate_switching"), "{e}");
     // The explicit methods accept it.
     for method in [

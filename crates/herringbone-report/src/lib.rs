@@ -8,14 +8,14 @@
 
 pub mod geometry;
 pub mod impact;
-pub mod plot;
-pub mod stiffness;
 pub mod lumped_modal;
+pub mod plot;
+pub mod response;
 pub mod simulate;
 pub mod startup;
-pub mod sweep;
-pub mod response;
+pub mod stiffness;
 pub mod structure_modal;
+pub mod sweep;
 pub mod vtu;
 
 use herringbone_core::{Error, Result};

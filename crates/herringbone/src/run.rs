@@ -48,28 +48,24 @@ pub enum Analysis {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "analysis", content = "outcome", rename_all = "snake_case")]
 pub enum Outcome {
-    // ---- variants: geometry, stiffness, impact (stage helper A) ----
     /// `geometry`.
     Geometry(Box<herringbone_geometry::GeometryOutcome>),
     /// `stiffness`.
     Stiffness(Box<herringbone_contact::StiffnessOutcome>),
     /// `impact`.
     Impact(Box<herringbone_impact::ImpactOutcome>),
-    // ---- variants: lumped simulate, lumped modal (helper B) ----
     /// `simulate` of a lumped model (12-DOF, 6-DOF, torsional).
-    Simulate(herringbone_dynamics::SimulateOutcome),
+    Simulate(Box<herringbone_dynamics::SimulateOutcome>),
     /// `modal` of a lumped model.
-    LumpedModal(herringbone_dynamics::LumpedModalOutcome),
-    // ---- variants: multibody start-up, sweep (helper C) ----
+    LumpedModal(Box<herringbone_dynamics::LumpedModalOutcome>),
     /// `simulate` with `model.kind = "multibody"`: the start-up with tooth contact.
     Startup(Box<herringbone_multibody::StartupOutcome>),
     /// `sweep`: a study over case keys.
     Sweep(Box<crate::sweep::SweepOutcome>),
-    // ---- variants: structure modal, response (helper D) ----
     /// Shaft and housing modes (`modal` on a case with `[[shaft]]`/`[housing]`).
-    StructureModal(herringbone_structure::StructureModalOutcome),
+    StructureModal(Box<herringbone_structure::StructureModalOutcome>),
     /// Forced response of the housing or a shaft.
-    Response(herringbone_structure::ResponseOutcome),
+    Response(Box<herringbone_structure::ResponseOutcome>),
 }
 
 /// Progress of a long run: `(what, done, total)`.
@@ -135,15 +131,20 @@ pub fn run_with(inputs: &Inputs, analysis: &Analysis, progress: Progress) -> Res
                 })?;
                 Ok(Outcome::Startup(Box::new(o)))
             }
-            None => crate::pipeline::simulate_inputs(inputs).map(Outcome::Simulate),
+            None => {
+                crate::pipeline::simulate_inputs(inputs).map(|o| Outcome::Simulate(Box::new(o)))
+            }
         },
         Analysis::Modal if inputs.structure.has_structure() => {
-            herringbone_structure::study::modal(&inputs.structure).map(Outcome::StructureModal)
+            herringbone_structure::study::modal(&inputs.structure)
+                .map(|o| Outcome::StructureModal(Box::new(o)))
         }
-        Analysis::Modal => crate::pipeline::lumped_modal_inputs(inputs).map(Outcome::LumpedModal),
+        Analysis::Modal => {
+            crate::pipeline::lumped_modal_inputs(inputs).map(|o| Outcome::LumpedModal(Box::new(o)))
+        }
         Analysis::Response { forces } => {
             herringbone_structure::study::response(&inputs.structure, forces.as_deref())
-                .map(Outcome::Response)
+                .map(|o| Outcome::Response(Box::new(o)))
         }
         Analysis::Sweep(spec) => Ok(Outcome::Sweep(Box::new(crate::sweep::run(inputs, spec)?))),
     }

@@ -46,7 +46,9 @@ fn case_path(example: &str) -> PathBuf {
     if top.exists() {
         top
     } else {
-        examples_dir().join("housing").join(format!("{example}.toml"))
+        examples_dir()
+            .join("housing")
+            .join(format!("{example}.toml"))
     }
 }
 

@@ -1,9 +1,10 @@
-//! `herringbone modal CASE [--json] [--out DIR]`: modes of the linearised lumped
-//! model at the mean mesh stiffness, and the mesh-harmonic crossings (Campbell).
+//! `herringbone modal CASE [--json] [--out DIR]`: natural frequencies and modes —
+//! of the linearised lumped model (with the mesh-harmonic crossings), or of the
+//! shafts and housing when the case has `[[shaft]]`/`[housing]` (the facade
+//! decides).
 
-use crate::common::{CaseArgs, Output};
-use herringbone::case::Case;
-use herringbone::{Analysis, Error};
+use crate::common::{finish, CaseArgs, Output};
+use herringbone::{Analysis, Case, Error, Inputs};
 
 /// Flags of this command.
 #[derive(clap::Args, Debug, Clone)]
@@ -13,5 +14,9 @@ pub struct Args {
 }
 
 pub fn run(case: &Case, args: &Args) -> Result<Output, Error> {
-    super::simulate::analyse(case, &args.common, &Analysis::Modal)
+    finish(
+        &Inputs::from_case(case)?,
+        &Analysis::Modal,
+        args.common.out.as_deref(),
+    )
 }

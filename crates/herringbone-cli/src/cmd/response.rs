@@ -4,7 +4,7 @@
 //! (a `simulate` time_series.csv mesh force, or a harmonic amplitude), with the
 //! bearing forces it passes to the housing.
 
-use crate::common::{CaseArgs, Output};
+use crate::common::{finish, CaseArgs, Output};
 use herringbone::{Analysis, Case, Error, Inputs};
 use std::path::PathBuf;
 
@@ -20,19 +20,12 @@ pub struct Args {
 }
 
 pub fn run(case: &Case, args: &Args) -> Result<Output, Error> {
-    let inputs = Inputs::from_case(case)?;
     let analysis = Analysis::Response {
         forces: args.forces.clone(),
     };
-    let outcome = herringbone::run(&inputs, &analysis)?;
-    for w in inputs.warnings.iter().chain(&outcome.warnings()) {
-        eprintln!("warning: {w}");
-    }
-    if let Some(dir) = &args.common.out {
-        outcome.write(dir)?;
-    }
-    Ok(Output {
-        json: outcome.to_json()?,
-        text: outcome.text(),
-    })
+    finish(
+        &Inputs::from_case(case)?,
+        &analysis,
+        args.common.out.as_deref(),
+    )
 }
