@@ -227,3 +227,52 @@ impl Outcome {
         }
     }
 }
+
+/// What a JSON object carries besides its summary: the layout version.
+#[derive(schemars::JsonSchema)]
+#[allow(dead_code)] // only its schema is used
+struct Versioned<T> {
+    /// [`SCHEMA_VERSION`].
+    schema_version: u32,
+    #[serde(flatten)]
+    summary: T,
+}
+
+fn schema_of<T: schemars::JsonSchema>() -> schemars::Schema {
+    schemars::schema_for!(Versioned<T>)
+}
+
+/// The JSON Schema of each outcome's JSON, by [`Outcome::kind`] (published in
+/// docs/schema/ and checked against every command's output by the tests).
+pub fn json_schemas() -> Vec<(&'static str, schemars::Schema)> {
+    use herringbone_structure::outcome::{ResponseSummary, StructureModalSummary};
+    vec![
+        ("geometry", schema_of::<herringbone_geometry::GeometrySummary>()),
+        ("stiffness", schema_of::<herringbone_contact::StiffnessSummary>()),
+        ("impact", schema_of::<herringbone_impact::ImpactSummary>()),
+        ("simulate", schema_of::<herringbone_dynamics::SimulateSummary>()),
+        ("lumped_modal", schema_of::<herringbone_dynamics::LumpedModalSummary>()),
+        ("startup", schema_of::<herringbone_multibody::StartupSummary>()),
+        ("structure_modal", schema_of::<StructureModalSummary>()),
+        ("response", schema_of::<ResponseSummary>()),
+        ("sweep", schema_of::<crate::sweep::SweepSummary>()),
+    ]
+}
+
+impl Outcome {
+    /// The outcome's kind: the `analysis` tag of its serialisation and the name of
+    /// its schema in docs/schema/.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Outcome::Geometry(_) => "geometry",
+            Outcome::Stiffness(_) => "stiffness",
+            Outcome::Impact(_) => "impact",
+            Outcome::Simulate(_) => "simulate",
+            Outcome::LumpedModal(_) => "lumped_modal",
+            Outcome::Startup(_) => "startup",
+            Outcome::StructureModal(_) => "structure_modal",
+            Outcome::Response(_) => "response",
+            Outcome::Sweep(_) => "sweep",
+        }
+    }
+}
