@@ -157,6 +157,9 @@ pub fn simulate(
     up: &Upstream,
     s: &DynamicsSettings,
 ) -> Result<SimulateOutcome> {
+    if s.kind == ModelKind::Multibody {
+        return Err(multibody_error("simulate"));
+    }
     let pair = if s.is_lumped() { None } else { pair };
     let (mut p12, mut notes) = params::params12(pair, up, s)?;
     let mut warnings = pair.map(|p| p.warnings.clone()).unwrap_or_default();

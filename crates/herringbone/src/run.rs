@@ -247,12 +247,27 @@ fn schema_of<T: schemars::JsonSchema>() -> schemars::Schema {
 pub fn json_schemas() -> Vec<(&'static str, schemars::Schema)> {
     use herringbone_structure::outcome::{ResponseSummary, StructureModalSummary};
     vec![
-        ("geometry", schema_of::<herringbone_geometry::GeometrySummary>()),
-        ("stiffness", schema_of::<herringbone_contact::StiffnessSummary>()),
+        (
+            "geometry",
+            schema_of::<herringbone_geometry::GeometrySummary>(),
+        ),
+        (
+            "stiffness",
+            schema_of::<herringbone_contact::StiffnessSummary>(),
+        ),
         ("impact", schema_of::<herringbone_impact::ImpactSummary>()),
-        ("simulate", schema_of::<herringbone_dynamics::SimulateSummary>()),
-        ("lumped_modal", schema_of::<herringbone_dynamics::LumpedModalSummary>()),
-        ("startup", schema_of::<herringbone_multibody::StartupSummary>()),
+        (
+            "simulate",
+            schema_of::<herringbone_dynamics::SimulateSummary>(),
+        ),
+        (
+            "lumped_modal",
+            schema_of::<herringbone_dynamics::LumpedModalSummary>(),
+        ),
+        (
+            "startup",
+            schema_of::<herringbone_multibody::StartupSummary>(),
+        ),
         ("structure_modal", schema_of::<StructureModalSummary>()),
         ("response", schema_of::<ResponseSummary>()),
         ("sweep", schema_of::<crate::sweep::SweepSummary>()),

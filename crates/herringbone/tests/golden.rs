@@ -15,15 +15,25 @@
 //! differ by ~2e-14, tests/fma_paths.rs). Keys may be added (the new JSON is a
 //! superset); none may disappear. Exceptions, each with its reason:
 //! * `wall_time_s`: a measurement;
-//! * keys listed in [`SPECTRUM_FIXES`]: the one spectrum now doubles no DC or
-//!   Nyquist bin and uses the periodic Hann window everywhere (docs/validation.md).
+//! * the amplitudes of the multibody start-up's spectral peaks
+//!   (`speed_spectrum_peaks[*].amplitude_deg_s`, `force_spectrum_peaks[*].amplitude_n`):
+//!   the one spectrum (herringbone-analysis) uses the periodic Hann window where the
+//!   multibody stage had its own symmetric one. The two windows' coherent gains
+//!   differ by O(1/N) for the N ≈ 2 500–9 000 steady samples, so these are compared
+//!   at relative 1e-3 (the largest change over the examples is 4.2e-4); peak
+//!   frequencies are unchanged (docs/validation.md, "One spectrum").
 
 use herringbone::{run, Analysis, Case, Inputs};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 
-/// Keys whose values changed with the documented spectrum-scaling fix.
-const SPECTRUM_FIXES: &[&str] = &[];
+/// The multibody spectral-peak amplitudes moved by the window fix, and the
+/// tolerance that bounds the move.
+fn spectrum_fix_tolerance(path: &str) -> Option<f64> {
+    let key = path.rsplit('.').next().unwrap_or(path);
+    let in_peaks = path.contains("speed_spectrum_peaks[") || path.contains("force_spectrum_peaks[");
+    (in_peaks && key.starts_with("amplitude_")).then_some(1e-3)
+}
 
 fn examples_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples")
@@ -64,9 +74,10 @@ fn scale_of(v: &Value) -> f64 {
 
 fn compare(path: &str, want: &Value, got: &Value, scale: f64, diffs: &mut Vec<String>) {
     let key = path.rsplit('.').next().unwrap_or(path);
-    if key == "wall_time_s" || SPECTRUM_FIXES.contains(&key) {
+    if key == "wall_time_s" {
         return;
     }
+    let rel = spectrum_fix_tolerance(path).unwrap_or(1e-12);
     match (want, got) {
         (Value::Object(a), Value::Object(b)) => {
             let s = scale_of(want);
@@ -89,7 +100,7 @@ fn compare(path: &str, want: &Value, got: &Value, scale: f64, diffs: &mut Vec<St
         }
         (Value::Number(x), Value::Number(y)) => {
             let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
-            let tol = 1e-12 * x.abs().max(y.abs()).max(scale);
+            let tol = rel * x.abs().max(y.abs()) + 1e-12 * scale;
             if (x - y).abs() > tol {
                 diffs.push(format!("{path}: {x:e} -> {y:e}"));
             }

@@ -25,7 +25,10 @@ fn independent_problems_are_reported_together() {
     // are reported, one per line, and the error is still an input error (exit 2).
     let text = MARINE.replace("helix_angle_deg = 24.43", "helix_angle_deg = 95.0")
         + "\n[stiffness]\nslices = 0\n";
-    assert!(text.contains("helix_angle_deg = 95.0"), "the example changed");
+    assert!(
+        text.contains("helix_angle_deg = 95.0"),
+        "the example changed"
+    );
     let e = Inputs::from_case(&case(text)).unwrap_err();
     assert!(e.is_input());
     let msg = e.to_string();
