@@ -16,7 +16,7 @@ pub struct CaseArgs {
     pub out: Option<PathBuf>,
     #[command(flatten)]
     pub files: FileFlags,
-    /// Treat implausible values (a module of 0.006 mm, E = 206e9 GPa, ...: see
+    /// Treat implausible values (a module of 0.006 mm, E = 2060 GPa, ...: see
     /// docs/config.md, "Plausibility") as errors (exit 2) instead of warnings.
     #[arg(long)]
     pub strict: bool,
@@ -94,8 +94,9 @@ pub fn wants_strict(cli: &crate::Cli) -> bool {
         Modal(a) => a.common.strict,
         Response(a) => a.common.strict,
         Stress(a) => a.common.strict,
-        Sweep(a) => a.strict,
-        Tolerance(_) | Report(_) | Init(_) | Completions(_) => false,
+        Sweep(a) => a.study.strict,
+        Tolerance(a) => a.study.strict,
+        Report(_) | Init(_) | Completions(_) => false,
     }
 }
 
@@ -200,8 +201,8 @@ pub fn wants_json(cli: &crate::Cli) -> bool {
         Simulate(a) => a.common.json,
         Modal(a) => a.common.json,
         Response(a) => a.common.json,
-        Sweep(a) => a.json,
-        Tolerance(a) => a.json,
+        Sweep(a) => a.study.json,
+        Tolerance(a) => a.study.json,
         Stress(a) => a.common.json,
         Report(_) | Init(_) | Completions(_) => false,
     }
@@ -216,8 +217,8 @@ pub fn file_flags_of(cli: &crate::Cli) -> FileFlags {
         Simulate(a) => a.common.files,
         Modal(a) => a.common.files,
         Response(a) => a.common.files,
-        Sweep(a) => a.files,
-        Tolerance(a) => a.files,
+        Sweep(a) => a.study.files,
+        Tolerance(a) => a.study.files,
         Stress(a) => a.common.files,
         Report(_) | Init(_) | Completions(_) => FileFlags::default(),
     }

@@ -21,7 +21,8 @@ use std::process::ExitCode;
                   TCA/LTCA mesh stiffness, mesh-in impact, nonlinear dynamics with backlash, \
                   multibody start-up with tooth contact, and shaft/housing structural dynamics. \
                   Without CASE a case command runs the built-in example (paper 000's 17/44 \
-                  pair); response needs a case with [housing] or [[shaft]]."
+                  pair); response (a case with [housing] or [[shaft]]), sweep and tolerance \
+                  need a CASE."
 )]
 struct Cli {
     #[command(subcommand)]
@@ -124,17 +125,25 @@ fn error_json(e: &Error) -> serde_json::Value {
         Error::Io { .. } => "io",
         _ => "other",
     };
-    let (key, value, allowed) = match first_input(e) {
-        Some(Error::Input {
-            key,
-            value,
-            allowed,
-        }) => (
+    let named = match (first_input(e), e) {
+        (
+            Some(Error::Input {
+                key,
+                value,
+                allowed,
+            }),
+            _,
+        ) => Some((key.clone(), value.clone(), allowed.clone())),
+        (None, Error::Syntax { message, .. }) => syntax_parts(message),
+        _ => None,
+    };
+    let (key, value, allowed) = match named {
+        Some((key, value, allowed)) => (
             serde_json::json!(key),
             serde_json::json!(value),
             serde_json::json!(allowed),
         ),
-        _ => (
+        None => (
             serde_json::Value::Null,
             serde_json::Value::Null,
             serde_json::Value::Null,
@@ -154,4 +163,17 @@ fn error_json(e: &Error) -> serde_json::Value {
         obj["location"] = serde_json::json!({"file": file, "line": line, "column": column});
     }
     serde_json::json!({ "error": obj })
+}
+
+/// The key, value and what is allowed of a syntax error that names them: the case
+/// loader's type messages read `pinion.teeth = "17": must be an integer (without
+/// quotes)`. A parse error of the TOML itself names no key: `None`.
+fn syntax_parts(message: &str) -> Option<(String, String, String)> {
+    let (key, rest) = message.split_once(" = ")?;
+    let is_key = !key.is_empty()
+        && key
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || "._-[]".contains(c));
+    let (value, allowed) = rest.split_once(": ")?;
+    is_key.then(|| (key.to_string(), value.to_string(), allowed.to_string()))
 }

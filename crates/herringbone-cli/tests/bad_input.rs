@@ -376,6 +376,35 @@ fn string_for_integer_says_must_be_an_integer() {
     );
 }
 
+/// A wrong type is a syntax error (with its line and column), and its JSON error
+/// object still names the key, the value and what is allowed (they were null).
+#[test]
+fn json_error_of_a_wrong_type_names_key_value_and_allowed() {
+    let d = tmp();
+    let case = d.path().join("c.toml");
+    std::fs::write(&case, set(&m(), "pinion.teeth", "\"17\"")).unwrap();
+    let r = run(d.path(), &["geometry", case.to_str().unwrap(), "--json"]);
+    assert_eq!(r.code, Some(2), "{}", r.stderr);
+    let v: serde_json::Value = serde_json::from_str(&r.stdout).expect("one JSON object");
+    let e = &v["error"];
+    assert_eq!(e["kind"], "syntax");
+    assert_eq!(e["key"], "pinion.teeth");
+    assert_eq!(e["value"], "\"17\"");
+    assert!(
+        e["allowed"]
+            .as_str()
+            .unwrap()
+            .starts_with("must be an integer"),
+        "{e}"
+    );
+    assert!(e["location"]["line"].as_u64().unwrap() > 0, "{e}");
+    // A TOML parse error names no key.
+    std::fs::write(&case, "[pair\n").unwrap();
+    let r = run(d.path(), &["geometry", case.to_str().unwrap(), "--json"]);
+    let v: serde_json::Value = serde_json::from_str(&r.stdout).expect("one JSON object");
+    assert!(v["error"]["key"].is_null(), "{v}");
+}
+
 #[test]
 fn modal_multibody_kind_says_which_analyses_take_it() {
     let t = example("paper002_startup_backlash_0.1.toml");

@@ -93,6 +93,31 @@ fn help_and_readme_agree_on_which_commands_need_a_case() {
             assert!(!u.contains("CASE]") && !u.contains("<CASE>"), "{cmd}: {u}");
         }
     }
+    // The prose of both (`--help`'s description, the README's sentence after the
+    // list) names every command whose CASE is required (it named response only,
+    // or response and sweep: tolerance needs one too).
+    let about = top.split("Usage:").next().unwrap_or("").replace('\n', " ");
+    let prose = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../README.md"))
+        .unwrap()
+        .split("Without `CASE.toml`")
+        .nth(1)
+        .expect("README: the sentence on a missing CASE")
+        .split("\n\n")
+        .next()
+        .unwrap()
+        .replace('\n', " ");
+    for (cmd, forms) in &readme {
+        if forms.contains(&CaseForm::Required) && !forms.contains(&CaseForm::Optional) {
+            assert!(
+                about.contains(cmd.as_str()),
+                "--help does not say {cmd} needs a CASE: {about}"
+            );
+            assert!(
+                prose.contains(&format!("`{cmd}`")),
+                "README does not say {cmd} needs a CASE: {prose}"
+            );
+        }
+    }
     // The built-in example stands in for a missing CASE (geometry: the fast one) ...
     let v = json_of(["geometry", "--json"]);
     assert_eq!(v["pinion"]["teeth"].as_u64().or(Some(17)), Some(17));

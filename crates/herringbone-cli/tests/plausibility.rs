@@ -102,3 +102,45 @@ fn pitch_line_velocity_over_200_m_s_is_flagged() {
         "operating.pinion_speed_rpm",
     );
 }
+
+/// The two studies run their points without a single run's tail: the case's
+/// warnings are still printed, once, before any point runs, and `--strict`
+/// refuses them (tolerance took no `--strict` and printed no warning).
+#[test]
+fn sweep_and_tolerance_warn_about_an_implausible_case_and_strict_refuses_it() {
+    let (_d, p) = case(&[("density_kg_m3 = 7850.0", "density_kg_m3 = 700")]);
+    let path = p.to_str().unwrap();
+    let key = "material.density_kg_m3";
+    let sweep = [
+        "sweep",
+        path,
+        "--set",
+        "operating.load_torque_nm=700,800",
+        "--analysis",
+        "geometry",
+    ];
+    let out = run(sweep);
+    assert_success(&out);
+    let err = stderr(&out);
+    assert_eq!(
+        err.matches(&format!("warning: {key} = 700: implausible"))
+            .count(),
+        1,
+        "sweep: {err}"
+    );
+    let out = run(sweep.iter().copied().chain(["--strict"]));
+    assert_input_error(&out, key, "sweep --strict");
+
+    let tol = ["tolerance", path, "--grade", "6", "--samples", "2"];
+    let out = run(tol.iter().copied().chain(["--strict"]));
+    assert_input_error(&out, key, "tolerance --strict");
+    assert!(stderr(&out).contains("(--strict)"), "{}", stderr(&out));
+    // Without --strict the case is warned about before anything runs (an unknown
+    // --analysis then stops the study, so that no sample runs in this test).
+    let out = run(tol.iter().copied().chain(["--analysis", "nonsense"]));
+    let err = stderr(&out);
+    assert!(
+        err.contains(&format!("warning: {key} = 700: implausible")),
+        "tolerance: {err}"
+    );
+}

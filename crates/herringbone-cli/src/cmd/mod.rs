@@ -10,5 +10,6 @@ pub mod response;
 pub mod simulate;
 pub mod stiffness;
 pub mod stress;
+pub mod study;
 pub mod sweep;
 pub mod tolerance;

@@ -9,9 +9,8 @@
 
 use crate::common::Output;
 use herringbone::case::Case;
-use herringbone::sweep::{self, Shard, SweepSpec};
+use herringbone::sweep::{self, SweepSpec};
 use herringbone::{Analysis, Error, Inputs};
-use std::io::IsTerminal;
 use std::path::PathBuf;
 
 /// Flags of this command.
@@ -31,30 +30,17 @@ pub struct Args {
     /// modal or response.
     #[arg(long, value_name = "ANALYSIS", default_value = "simulate")]
     pub analysis: String,
-    /// Print exactly one JSON object on stdout.
-    #[arg(long)]
-    pub json: bool,
-    /// Directory for the per-point results, the table and the plots.
-    #[arg(long, value_name = "DIR")]
-    pub out: Option<PathBuf>,
-    /// Run shard I of N (0 ≤ I < N; `slurm/N` takes I from SLURM_ARRAY_TASK_ID):
-    /// its points into `--out DIR`, merged afterwards with `sweep --merge DIR`.
-    #[arg(long, value_name = "I/N", requires = "out")]
-    pub shard: Option<String>,
     /// Merge the shards in DIR (every point present exactly once, all shards of one
     /// case, grid and version) and write the sweep's table and plots there.
     #[arg(long, value_name = "DIR", conflicts_with_all = ["case", "set", "shard", "out"])]
     pub merge: Option<PathBuf>,
     #[command(flatten)]
-    pub files: crate::common::FileFlags,
-    /// Treat implausible values (docs/config.md, "Plausibility") of the case or of
-    /// any point of the grid as errors (exit 2, before any point runs).
-    #[arg(long)]
-    pub strict: bool,
+    pub study: super::study::StudyFlags,
 }
 
 pub fn run(args: &Args) -> Result<Output, Error> {
-    crate::common::check_file_flags(args.out.as_deref())?;
+    let f = &args.study;
+    crate::common::check_file_flags(f.out.as_deref())?;
     let argv: Vec<String> = std::env::args().collect();
     let outcome = match (&args.merge, &args.case) {
         (Some(dir), _) => {
@@ -70,27 +56,26 @@ pub fn run(args: &Args) -> Result<Output, Error> {
             outcome
         }
         (None, Some(path)) => {
-            let case = Case::load(path)?;
+            let (case, inputs) = super::study::load(path, f.strict)?;
             let keys = args
                 .set
                 .iter()
                 .map(|s| sweep::parse_set(s))
                 .collect::<Result<Vec<_>, _>>()?;
-            let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
+            let shard = f.shard()?;
             let spec = SweepSpec {
                 keys,
                 analysis: Box::new(sweep::analysis_named(&args.analysis)?),
-                out_dir: args.out.clone(),
-                progress_bar: std::io::stderr().is_terminal() && !args.files.quiet && !args.json,
+                out_dir: f.out.clone(),
+                progress_bar: f.progress_bar(),
                 shard,
                 command_line: argv.clone(),
             };
-            let inputs = Inputs::from_case(&case)?;
-            if args.strict {
-                check_strict(&case, &inputs, &spec.keys)?;
+            if f.strict {
+                check_strict(&case, &spec.keys)?;
             }
             // `--out` checked and locked before any point runs.
-            let prepared = match &args.out {
+            let prepared = match &f.out {
                 Some(d) => Some(herringbone::outdir::prepare(
                     d,
                     Some(&sweep::identity(&case, &spec)),
@@ -158,12 +143,11 @@ fn provenance_of_merge(
     p
 }
 
-/// `--strict`: the case and every point of the grid free of plausibility warnings,
-/// checked before any point runs; the first one found is the error, naming the
-/// key and, for a point, the point. (A point that does not validate at all is left
-/// to the sweep, which lists it as failed.)
-fn check_strict(case: &Case, inputs: &Inputs, keys: &[sweep::SweepKey]) -> Result<(), Error> {
-    inputs.check_strict()?;
+/// `--strict`: every point of the grid free of plausibility warnings (the case
+/// itself was checked by [`super::study::load`]), checked before any point runs;
+/// the first one found is the error, naming the key and the point. (A point that
+/// does not validate at all is left to the sweep, which lists it as failed.)
+fn check_strict(case: &Case, keys: &[sweep::SweepKey]) -> Result<(), Error> {
     for point in sweep::points(keys) {
         let text = sweep::apply(case, &point)?;
         let Ok(p) = Inputs::from_case(&Case::from_text(text, &case.file)?) else {

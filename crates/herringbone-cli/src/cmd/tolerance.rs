@@ -1,5 +1,5 @@
 //! `herringbone tolerance CASE --grade N --samples K [--seed S] [--out DIR]
-//! [--shard I/N] [--json]`: K gearboxes of ISO 1328-1:2013 grade N, each a point of
+//! [--shard I/N] [--json] [--strict]`: K gearboxes of ISO 1328-1:2013 grade N, each a point of
 //! the sweep `deviations.sample = 0..K` (resumable, shardable: a run without
 //! `--shard` over the shards' `--out` resumes every point and writes the study),
 //! then the statistics of `herringbone::tolerance`, rendered by
@@ -10,11 +10,9 @@
 //! value, 1 otherwise.
 
 use crate::common::Output;
-use herringbone::case::Case;
-use herringbone::sweep::{self, Shard};
+use herringbone::sweep;
 use herringbone::tolerance::{self, ToleranceSpec};
-use herringbone::{Error, Inputs};
-use std::io::IsTerminal;
+use herringbone::Error;
 use std::path::PathBuf;
 
 /// Flags of this command.
@@ -34,39 +32,31 @@ pub struct Args {
     /// The analysis run for every sample (simulate by default).
     #[arg(long, value_name = "ANALYSIS", default_value = "simulate")]
     pub analysis: String,
-    /// Print exactly one JSON object on stdout.
-    #[arg(long)]
-    pub json: bool,
-    /// Directory for the per-sample points, the tables and the plots.
-    #[arg(long, value_name = "DIR")]
-    pub out: Option<PathBuf>,
-    /// Run shard I of N of the samples (`slurm/N` takes I from SLURM_ARRAY_TASK_ID)
-    /// into `--out DIR`; then the same command without `--shard` gives the study.
-    #[arg(long, value_name = "I/N", requires = "out")]
-    pub shard: Option<String>,
     #[command(flatten)]
-    pub files: crate::common::FileFlags,
+    pub study: super::study::StudyFlags,
 }
 
 pub fn run(args: &Args) -> Result<Output, Error> {
-    crate::common::check_file_flags(args.out.as_deref())?;
+    let f = &args.study;
+    crate::common::check_file_flags(f.out.as_deref())?;
     tolerance::validate(args.grade, args.samples, args.seed)?;
     let argv: Vec<String> = std::env::args().collect();
-    let case = Case::load(&args.case)?;
-    let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
+    // The samples differ from the case only in [deviations], which no plausibility
+    // rule reads: the case's check covers every sample.
+    let (case, inputs) = super::study::load(&args.case, f.strict)?;
+    let shard = f.shard()?;
     let spec = ToleranceSpec {
         grade: args.grade,
         samples: args.samples,
         seed: args.seed,
         analysis: sweep::analysis_named(&args.analysis)?,
-        out_dir: args.out.clone(),
+        out_dir: f.out.clone(),
         shard,
-        progress_bar: std::io::stderr().is_terminal() && !args.files.quiet && !args.json,
+        progress_bar: f.progress_bar(),
         command_line: argv.clone(),
     };
-    let inputs = Inputs::from_case(&case)?;
     // `--out` checked and locked (as the study's sweep) before any sample runs.
-    let prepared = match &args.out {
+    let prepared = match &f.out {
         Some(d) => {
             let study = tolerance::study_case(&case, args.grade, args.seed)?;
             Some(herringbone::outdir::prepare(
