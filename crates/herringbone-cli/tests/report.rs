@@ -197,6 +197,23 @@ fn no_two_texts_overlap_in_any_plot() {
     assert!(bad.is_empty(), "{}", bad.join("\n"));
 }
 
+/// The start-up's steady spectra mark every mesh order of their band (0-10 f_m):
+/// the largest peaks of paper 002's start-up are at 7-9 f_m, where 1-5 were marked.
+#[test]
+fn startup_spectra_mark_every_mesh_order_of_their_band() {
+    let (_, dir) = outputs()
+        .iter()
+        .find(|(n, _)| n.contains("paper002_startup"))
+        .unwrap();
+    for file in ["speed_spectrum.svg", "force_spectrum.svg"] {
+        let svg = std::fs::read_to_string(dir.join(file)).unwrap();
+        assert!(svg.contains(">1 f_m = 48.0 Hz</text>"), "{file}");
+        for h in 2..=9 {
+            assert!(svg.contains(&format!(">{h} f_m</text>")), "{file}: {h} f_m");
+        }
+    }
+}
+
 #[test]
 fn report_command_rebuilds_the_same_page_and_refuses_a_non_run_dir() {
     for (name, dir) in outputs() {

@@ -3,7 +3,7 @@
 //! spectrum's largest peaks.
 
 mod common;
-use common::{assert_input_error, json_of, run, stderr, write_case};
+use common::{assert_input_error, assert_success, json_of, run, stderr, write_case};
 
 const MARINE: &str = include_str!("../../../examples/paper000_marine_17x44.toml");
 const CASE_330: &str = include_str!("../../../examples/paper000_contact_ratio_330.toml");
@@ -189,5 +189,29 @@ fn spectrum_summary_lists_the_largest_peaks_with_their_orders() {
     for (q, o) in p.iter().zip(&orders) {
         let f = q["frequency_hz"].as_f64().unwrap();
         assert!((f / v["mesh_frequency_hz"].as_f64().unwrap() - o).abs() < 1e-12);
+    }
+}
+
+/// The spectrum plot shows every peak the summary lists, with its order marked
+/// (it stopped at 8.5 f_m while the 9×-14× lines of ε = 3.30 were among the
+/// largest listed).
+#[test]
+fn spectrum_plot_reaches_every_listed_peak_with_its_order_marked() {
+    let (d, p) = file(CASE_330);
+    let dir = d.path().join("run");
+    let out = run(["simulate", &p, "--out", dir.to_str().unwrap(), "--quiet"]);
+    assert_success(&out);
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    let svg = std::fs::read_to_string(dir.join("spectrum.svg")).unwrap();
+    let peaks = v["largest_spectrum_peaks"].as_array().unwrap();
+    assert!(!peaks.is_empty());
+    for q in peaks {
+        let order = q["mesh_order"].as_f64().unwrap().round();
+        assert!(
+            svg.contains(&format!(">{order}×f_m</text>")),
+            "peak of order {order} ({} Hz) not marked on spectrum.svg",
+            q["frequency_hz"]
+        );
     }
 }

@@ -357,7 +357,13 @@ impl LinePlot {
                 Kind::Line => d::polyline(extra, &px, &style),
                 Kind::Points => d::dots(extra, &px, &style),
             }
-            occupied.extend(px.iter().step_by((px.len() / 400).max(1)));
+            // The legend keeps off the data: a line counts along its segments (a
+            // mode shape of 14 stations crosses a box between its vertices).
+            let covered = match s.kind {
+                Kind::Line => d::trace(&px, 6.0),
+                Kind::Points => px,
+            };
+            occupied.extend(covered.iter().step_by((covered.len() / 2000).max(1)));
         }
         let grey = "#787878";
         for (k, (x, label)) in self.markers.iter().enumerate() {
@@ -376,12 +382,18 @@ impl LinePlot {
                 );
             }
         }
-        let named: Vec<(d::Style, &str)> = self
+        let named: Vec<(d::Style, &str, bool)> = self
             .series
             .iter()
             .enumerate()
             .filter(|(_, s)| !s.name.is_empty())
-            .map(|(i, s)| (d::style_of(i + self.style_offset, i), s.name.as_str()))
+            .map(|(i, s)| {
+                (
+                    d::style_of(i + self.style_offset, i),
+                    s.name.as_str(),
+                    s.kind == Kind::Points,
+                )
+            })
             .collect();
         if !named.is_empty() {
             let band = if rows.is_empty() {
@@ -629,6 +641,57 @@ impl Heatmap {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_few_published_points_are_large_dots_with_a_dot_in_the_legend() {
+        let x: Vec<f64> = (0..50).map(|i| 2.7 + i as f64 * 0.01).collect();
+        let y: Vec<f64> = x.iter().map(|t| 12.0 - t).collect();
+        let mut p = LinePlot::new("impact force", "ε (-)", "F (kN)");
+        p.line("ours", &x, &y)
+            .points("paper", &[2.72, 2.91, 3.3], &[9.2, 8.6, 6.5]);
+        let svg = p.to_svg().unwrap();
+        // Three data dots and the legend's dot, each r = 4 (r = 2 was 4 px across).
+        assert_eq!(svg.matches("r=\"4\"").count(), 4, "{svg}");
+        assert!(!svg.contains("r=\"2\""), "{svg}");
+    }
+
+    #[test]
+    fn the_legend_keeps_off_a_line_that_crosses_a_corner_between_its_vertices() {
+        // One segment from the lower left to the upper right corner: no vertex
+        // lies inside the upper-right legend box, but the line runs through it.
+        let mut p = LinePlot::new("diagonal", "x (-)", "y (-)");
+        p.line("diagonal", &[0.0, 1.0], &[0.0, 1.0]);
+        let svg = p.to_svg().unwrap();
+        let rect = svg
+            .lines()
+            .find(|l| l.contains("fill-opacity=\"0.88\""))
+            .expect("a legend box");
+        let x: f64 = rect
+            .split("x=\"")
+            .nth(1)
+            .unwrap()
+            .split('"')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap();
+        let y: f64 = rect
+            .split("y=\"")
+            .nth(1)
+            .unwrap()
+            .split('"')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap();
+        // Upper left or lower right: off the diagonal.
+        let upper_right = x > 450.0 && y < 280.0;
+        let lower_left = x < 450.0 && y > 280.0;
+        assert!(
+            !upper_right && !lower_left,
+            "legend at ({x}, {y}) on the line"
+        );
+    }
 
     #[test]
     fn line_plot_renders_series_markers_and_text() {

@@ -75,8 +75,42 @@ pub fn polyline(out: &mut String, px: &[(f64, f64)], s: &Style) {
     out.push_str("\"/>\n");
 }
 
+/// The points of a polyline every `step` px along its segments (its vertices
+/// included), for telling where a line runs, not only where its vertices are.
+pub fn trace(px: &[(f64, f64)], step: f64) -> Vec<(f64, f64)> {
+    let mut out = Vec::with_capacity(px.len());
+    for w in px.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let n = ((b.0 - a.0).hypot(b.1 - a.1) / step).ceil().clamp(1.0, 1e4) as usize;
+        for k in 0..n {
+            let f = k as f64 / n as f64;
+            out.push((a.0 + f * (b.0 - a.0), a.1 + f * (b.1 - a.1)));
+        }
+    }
+    out.extend(px.last());
+    out
+}
+
+/// Dots of radius 2 px for a cloud (a Poincaré section); a series of a few
+/// points (published values beside a curve) gets radius 4, ringed in white, so
+/// that each stands out of the grid and of a line it sits on.
 pub fn dots(out: &mut String, px: &[(f64, f64)], s: &Style) {
+    let few = px.len() <= FEW_DOTS;
     for p in px {
+        dot(out, *p, s, few);
+    }
+}
+
+/// At most this many dots are drawn large (see [`dots`]).
+pub const FEW_DOTS: usize = 64;
+
+fn dot(out: &mut String, p: (f64, f64), s: &Style, large: bool) {
+    if large {
+        out.push_str(&format!(
+            "<circle cx=\"{}\" cy=\"{}\" r=\"4\" fill=\"{}\" stroke=\"#FFFFFF\" stroke-width=\"1\"/>\n",
+            p.0, p.1, s.color
+        ));
+    } else {
         out.push_str(&format!(
             "<circle cx=\"{}\" cy=\"{}\" r=\"2\" fill=\"{}\"/>\n",
             p.0, p.1, s.color
@@ -205,9 +239,11 @@ pub fn log_tick(v: f64, px_per_decade: f64) -> String {
 
 /// The legend box, in the corner (of `area` = left, top, right, bottom) with the
 /// fewest of the `occupied` data pixels under it, the requested corner first.
+/// The legend box; an entry whose series is drawn as dots (`true`) shows a dot,
+/// not a line.
 pub fn legend(
     out: &mut String,
-    entries: &[(Style, &str)],
+    entries: &[(Style, &str, bool)],
     area: (f64, f64, f64, f64),
     wanted: Legend,
     occupied: &[(f64, f64)],
@@ -217,7 +253,7 @@ pub fn legend(
     let sample = 26.0;
     let tw = entries
         .iter()
-        .map(|(_, s)| crate::textbox::text_width(s, SMALL))
+        .map(|(_, s, _)| crate::textbox::text_width(s, SMALL))
         .fold(0.0, f64::max);
     let (w, h) = (
         pad * 3.0 + sample + tw,
@@ -257,10 +293,14 @@ pub fn legend(
     out.push_str(&format!(
         "<rect x=\"{x}\" y=\"{y}\" width=\"{w}\" height=\"{h}\" fill=\"#FFFFFF\" fill-opacity=\"0.88\" stroke=\"#000000\" stroke-width=\"1\"/>\n"
     ));
-    for (k, (s, name)) in entries.iter().enumerate() {
+    for (k, (s, name, is_dots)) in entries.iter().enumerate() {
         let yy = y + pad + k as f64 * (ROW_H + 1.0);
         let ym = yy + 0.5 * ROW_H;
-        polyline(out, &[(x + pad, ym), (x + pad + sample, ym)], s);
+        if *is_dots {
+            dot(out, (x + pad + 0.5 * sample, ym), s, true);
+        } else {
+            polyline(out, &[(x + pad, ym), (x + pad + sample, ym)], s);
+        }
         text(
             out,
             x + 2.0 * pad + sample,

@@ -55,7 +55,7 @@ fn housing_text(s: &HousingResponseSummary) -> String {
         "dir",
         "peak disp µm",
         "peak vel mm/s",
-        "peak acc m/s2",
+        "peak acc m/s²",
         "dominant Hz",
         "at mesh freq µm (harmonic)",
         "spectrum bin f_m µm"

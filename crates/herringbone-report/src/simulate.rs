@@ -209,7 +209,8 @@ pub fn write(dir: &Path, o: &SimulateOutcome) -> Result<()> {
         serde_json::to_value(&o.summary).map_err(|e| Error::io(dir.join("summary.json"), e))?;
     write_json(&dir.join("summary.json"), &summary)?;
 
-    // Plots: the last 5 kept cycles of the time history, spectrum up to 8 f_m.
+    // Plots: the last 5 kept cycles of the time history, the spectrum over the
+    // listed peaks.
     let f_m = o.summary.mesh_frequency_hz;
     let spp = o.settings.samples_per_period as usize;
     let n_last = (5 * spp).min(r.time_s.len());
@@ -224,7 +225,18 @@ pub fn write(dir: &Path, o: &SimulateOutcome) -> Result<()> {
     p.line("pinion axial", &tms, &r.axial_acceleration[s0..]);
     p.write_svg(&dir.join("time_history.svg"))?;
 
-    let f_max = 8.5 * f_m;
+    // The band reaches the largest peaks the summary lists (at least 8 orders), so
+    // that each listed peak is on the plot with its order marked; 40 orders at most.
+    let orders = o
+        .summary
+        .largest_spectrum_peaks
+        .iter()
+        .map(|p| p.mesh_order)
+        .filter(|m| m.is_finite())
+        .fold(8.0_f64, f64::max)
+        .round()
+        .min(40.0) as usize;
+    let f_max = (orders as f64 + 0.5) * f_m;
     let k_max = sp
         .frequency_hz
         .iter()
@@ -245,7 +257,7 @@ pub fn write(dir: &Path, o: &SimulateOutcome) -> Result<()> {
         &sp.frequency_hz[..k_max],
         &sp.axial_acceleration_amplitude_m_s2[..k_max],
     );
-    for h in 1..=8 {
+    for h in 1..=orders {
         p.marker_x(h as f64 * f_m, &format!("{h}×f_m"));
     }
     p.write_svg(&dir.join("spectrum.svg"))?;

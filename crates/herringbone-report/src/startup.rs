@@ -284,8 +284,15 @@ pub fn write(dir: &Path, o: &StartupOutcome) -> Result<()> {
             .unwrap_or(sp.frequency_hz.len());
         let mut p = LinePlot::new(name, "frequency (Hz)", &format!("amplitude ({unit})"));
         p.line("amplitude", &sp.frequency_hz[..k], &sp.amplitude[..k]);
-        for h in 1..=5 {
-            p.marker_x(h as f64 * fm, &format!("{h} f_m = {:.1} Hz", h as f64 * fm));
+        // Every order inside the band (the largest steady peaks sit at 7-9 f_m in
+        // paper 002's start-up); the value in Hz on the first only, so that the
+        // labels stay short.
+        for h in (1..10).filter(|&h| (h as f64) * fm < fmax) {
+            let label = match h {
+                1 => format!("1 f_m = {fm:.1} Hz"),
+                _ => format!("{h} f_m"),
+            };
+            p.marker_x(h as f64 * fm, &label);
         }
         p.write_svg(&dir.join(file))?;
         // The full band, where the contact resonance shows.

@@ -369,8 +369,15 @@ pub fn write(dir: &Path, o: &SweepOutcome) -> Result<()> {
         cols = o.columns().into_iter().take(3).collect();
     }
     for col in &cols {
-        let mut plot = LinePlot::new(&format!("{col} over the sweep"), key, col);
-        series(&mut plot, col, if groups.len() > 1 { "" } else { col });
+        // The column as words with its unit (`startup_peak_mesh_force_n` →
+        // "startup peak mesh force (N)"); the x axis keeps the user's key.
+        let (words, unit) = crate::html::format::key_and_unit(col);
+        let quantity = match unit {
+            "" => words.clone(),
+            u => format!("{words} ({u})"),
+        };
+        let mut plot = LinePlot::new(&format!("{words} over the sweep"), key, &quantity);
+        series(&mut plot, col, if groups.len() > 1 { "" } else { &words });
         plot.write_svg(&dir.join(format!("{col}_vs_{safe}.svg")))?;
     }
     Ok(())
