@@ -45,3 +45,36 @@ fn a_tiny_mesh_size_is_refused_before_gmsh_runs() {
     );
     assert!(err.contains("16 GiB"), "{err}");
 }
+
+/// On a terminal Gmsh's meshing shows the steps it has done (1D, 2D, 3D,
+/// optimisation: the forecast's coarsest first-order mesh, which runs before the
+/// refusal above), a fraction, where the bar read `0/1 Gmsh runs` until Gmsh ended.
+#[test]
+fn gmsh_meshing_counts_its_steps_on_a_terminal() {
+    if !gmsh_available() {
+        eprintln!("gmsh not installed: skipped");
+        return;
+    }
+    let dir = tempfile::tempdir().expect("tempdir");
+    let p = case(dir.path(), 0.5);
+    let cmd = format!(
+        "'{}' modal '{}'",
+        env!("CARGO_BIN_EXE_herringbone"),
+        p.display()
+    );
+    let Ok(o) = std::process::Command::new("script")
+        .args(["-qc", &cmd, "/dev/null"])
+        .env("TERM", "xterm")
+        .output()
+    else {
+        eprintln!("skipped: util-linux `script` (a pseudo-terminal) is not available");
+        return;
+    };
+    let shown = String::from_utf8_lossy(&o.stdout);
+    assert!(shown.contains("housing meshing (Gmsh)"), "{shown}");
+    assert!(
+        shown.contains("/4 Gmsh steps (1D, 2D, 3D, optimise"),
+        "{shown}"
+    );
+    assert!(shown.contains("housing.mesh_size_mm"), "{shown}");
+}

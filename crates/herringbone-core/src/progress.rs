@@ -22,8 +22,8 @@ pub type Sink = Box<dyn Fn(&str, u64, u64) + Send + Sync>;
 pub const LTCA: &str = "LTCA";
 /// The impact stage's contact-ratio study: modified pairs done.
 pub const IMPACT_STUDY: &str = "impact contact-ratio study";
-/// Housing meshing by the external Gmsh process (0 of 1 while it runs: Gmsh
-/// reports no counts we read, so the bar says that it runs and how long).
+/// Housing meshing by the external Gmsh process: the steps its log reports done
+/// (1D, 2D, 3D, optimisation, and second order for Tet10).
 pub const HOUSING_MESHING: &str = "housing meshing (Gmsh)";
 /// Housing FE model: tetrahedra assembled into K and M.
 pub const HOUSING_ASSEMBLY: &str = "housing assembly";
@@ -41,7 +41,7 @@ pub fn unit(stage: &str) -> &'static str {
     match stage {
         LTCA => "mesh positions (per half)",
         IMPACT_STUDY => "pairs",
-        HOUSING_MESHING => "Gmsh runs",
+        HOUSING_MESHING => "Gmsh steps (1D, 2D, 3D, optimise, order 2)",
         HOUSING_ASSEMBLY => "elements",
         EIGEN => "Lanczos vectors (at most)",
         RESPONSE => "modes",

@@ -461,10 +461,7 @@ pub fn run_gmsh(geo: &Path, size_mm: Option<f64>, order: i64, out: &Path) -> Res
             .arg(format!("{s}"));
     }
     cmd.arg("-o").arg(out);
-    herringbone_core::progress::tick(herringbone_core::progress::HOUSING_MESHING, 0, 1);
-    let output = cmd.output();
-    herringbone_core::progress::tick(herringbone_core::progress::HOUSING_MESHING, 1, 1);
-    let output = output.map_err(|e| {
+    let output = gmsh_with_progress(cmd, order).map_err(|e| {
         Error::input("housing.geo", geo.display(), format!("gmsh could not be run ({e}); install gmsh (apt-get install gmsh) or give housing.mesh"))
     })?;
     if !output.status.success() {
@@ -481,6 +478,54 @@ pub fn run_gmsh(geo: &Path, size_mm: Option<f64>, order: i64, out: &Path) -> Res
         ));
     }
     Ok(())
+}
+
+/// Run Gmsh, ticking [`herringbone_core::progress::HOUSING_MESHING`] with the
+/// steps its log reports done (`Done meshing 1D`, `2D`, `3D`, `Done optimizing`,
+/// `Done meshing order 2`: 4 steps, 5 with second order), read from its stdout as
+/// it runs; its stderr is collected beside.
+fn gmsh_with_progress(
+    mut cmd: std::process::Command,
+    order: i64,
+) -> std::io::Result<std::process::Output> {
+    use std::io::{BufRead, Read};
+    use std::process::Stdio;
+    let stage = herringbone_core::progress::HOUSING_MESHING;
+    let steps: u64 = if order >= 2 { 5 } else { 4 };
+    let mut child = cmd.stdout(Stdio::piped()).stderr(Stdio::piped()).spawn()?;
+    herringbone_core::progress::tick(stage, 0, steps);
+    let mut err = child.stderr.take();
+    let errors = std::thread::spawn(move || {
+        let mut buf = Vec::new();
+        if let Some(e) = err.as_mut() {
+            let _ = e.read_to_end(&mut buf);
+        }
+        buf
+    });
+    let mut stdout = Vec::new();
+    let mut done = 0;
+    if let Some(out) = child.stdout.take() {
+        for line in std::io::BufReader::new(out)
+            .split(b'\n')
+            .map_while(|l| l.ok())
+        {
+            let l = String::from_utf8_lossy(&line);
+            if l.contains("Done meshing") || l.contains("Done optimizing") {
+                done = (done + 1).min(steps);
+                herringbone_core::progress::tick(stage, done, steps);
+            }
+            stdout.extend_from_slice(&line);
+            stdout.push(b'\n');
+        }
+    }
+    let status = child.wait()?;
+    let stderr = errors.join().unwrap_or_default();
+    herringbone_core::progress::tick(stage, steps, steps);
+    Ok(std::process::Output {
+        status,
+        stdout,
+        stderr,
+    })
 }
 
 /// An output point of the housing response.
