@@ -8,14 +8,21 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 LIMIT=${LIMIT:-300000}
-# Relative, so that the command line in each report's provenance reads as given.
-out=out/example_reports
+# Relative, so that the command line in each report's provenance reads as the
+# README gives it.
+out=out/r
 rm -rf "$out"
 mkdir -p "$out"
 if [ -z "${HB:-}" ]; then
   cargo build -q -p herringbone-cli
   HB=${CARGO_TARGET_DIR:-target}/debug/herringbone
 fi
+# Run as `herringbone` (through PATH): the provenance then shows the command a
+# reader types, not this machine's build path.
+bindir=$(mktemp -d)
+trap 'rm -rf "$bindir"' EXIT
+ln -s "$(realpath "$HB")" "$bindir/herringbone"
+export PATH="$bindir:$PATH"
 mkdir -p docs/examples
 index=docs/examples/index.md
 {
@@ -30,10 +37,11 @@ index=docs/examples/index.md
 report() { # name, then the herringbone arguments (without --out/--report)
   local name=$1
   shift
-  "$HB" "$@" --out "$out/$name" --report --quiet >/dev/null
+  # stderr (notes, and no progress bar: not a terminal) kept beside the run.
+  herringbone "$@" --out "$out/$name" --report >/dev/null 2>"$out/$name.stderr"
   local page="$out/$name/report.html" size
   size=$(stat -c %s "$page")
-  local cmd="herringbone $* --out out/$name --report"
+  local cmd="herringbone $* --out $out/$name --report"
   if [ "$size" -lt "$LIMIT" ]; then
     cp "$page" "docs/examples/$name.html"
     echo "| $name | \`$cmd\` | [$name.html]($name.html) ($((size / 1000)) kB) |" >>"$index"
