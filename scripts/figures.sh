@@ -3,20 +3,31 @@
 # a few cheap example runs with --report --png, then headless Chromium screenshots
 # of the top of their reports and a few plot PNGs (resvg, bundled font).
 # Needs chromium on PATH (`apt-get install chromium`). Usage: scripts/figures.sh
+# (debug build; set HB to use another binary)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-out=$(mktemp -d)
-trap 'rm -rf "$out"' EXIT
-cargo build -q -p herringbone-cli
-hb=${CARGO_TARGET_DIR:-target}/debug/herringbone
+# Relative, and the binary run as `herringbone` (through PATH), so that the
+# screenshots' provenance shows the command a reader types, not this machine's paths.
+out=out/figures
+rm -rf "$out"
+mkdir -p "$out"
+if [ -z "${HB:-}" ]; then
+  cargo build -q -p herringbone-cli
+  HB=${CARGO_TARGET_DIR:-target}/debug/herringbone
+fi
+bindir=$(mktemp -d)
+trap 'rm -rf "$bindir"' EXIT
+ln -s "$(realpath "$HB")" "$bindir/herringbone"
+export PATH="$bindir:$PATH"
+hb=herringbone
 "$hb" simulate examples/paper002_startup_backlash_0.1.toml --out "$out/startup" --report --png --quiet >/dev/null
 "$hb" stiffness examples/paper001_stiffness_hub.toml --out "$out/stiffness" --report --png --quiet >/dev/null
 "$hb" geometry examples/paper001_31x102.toml --out "$out/geometry" --report --png --quiet >/dev/null
 shot() { # report dir, png name, window height, section id to show ("" = the top)
-  local page="$1/report.html"
+  local page="$PWD/$1/report.html"
   if [ -n "$4" ]; then
     # A copy showing only that section (headless screenshots do not scroll).
-    page="$1/shot_$4.html"
+    page="$PWD/$1/shot_$4.html"
     sed "s#<style>#<style>header,nav,section:not(\#$4){display:none}#" "$1/report.html" >"$page"
   fi
   chromium --headless --no-sandbox --disable-gpu --hide-scrollbars --no-first-run \
