@@ -34,6 +34,9 @@ const RUNS: &[(&str, &str, &[&str])] = &[
     ("simulate", "paper001_multibody.toml", &[]),
     ("modal", "paper000_marine_17x44.toml", &[]),
     ("modal", "paper001_shafts.toml", &[]),
+    // The stress plots (flank pressure maps, stress over a pass) are plot types
+    // of their own for the overlap and Chromium checks.
+    ("stress", "paper001_stress.toml", &[]),
     (
         "sweep",
         "paper000_marine_17x44.toml",

@@ -330,6 +330,8 @@ mod trust_tests {
             lines[1].contains("peak disp µm") && lines[1].contains("peak vel mm/s"),
             "{t}"
         );
+        // m/s² as every other text output writes it (it read m/s2).
+        assert!(lines[1].contains("peak acc m/s²"), "{t}");
         assert!(!t.contains(" um"), "{t}");
         assert!(row.contains("0.0010"), "1 µm/s is 0.0010 mm/s: {row}");
     }
