@@ -13,16 +13,8 @@ LIMIT=${LIMIT:-300000}
 out=out/r
 rm -rf "$out"
 mkdir -p "$out"
-if [ -z "${HB:-}" ]; then
-  cargo build -q -p herringbone-cli
-  HB=${CARGO_TARGET_DIR:-target}/debug/herringbone
-fi
-# Run as `herringbone` (through PATH): the provenance then shows the command a
-# reader types, not this machine's build path.
-bindir=$(mktemp -d)
-trap 'rm -rf "$bindir"' EXIT
-ln -s "$(realpath "$HB")" "$bindir/herringbone"
-export PATH="$bindir:$PATH"
+# Run as `herringbone` (through PATH; HB or the debug build).
+source scripts/herringbone_on_path.sh
 mkdir -p docs/examples
 index=docs/examples/index.md
 {

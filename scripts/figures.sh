@@ -11,14 +11,8 @@ cd "$(dirname "$0")/.."
 out=out/figures
 rm -rf "$out"
 mkdir -p "$out"
-if [ -z "${HB:-}" ]; then
-  cargo build -q -p herringbone-cli
-  HB=${CARGO_TARGET_DIR:-target}/debug/herringbone
-fi
-bindir=$(mktemp -d)
-trap 'rm -rf "$bindir"' EXIT
-ln -s "$(realpath "$HB")" "$bindir/herringbone"
-export PATH="$bindir:$PATH"
+# Run as `herringbone` (through PATH; HB or the debug build).
+source scripts/herringbone_on_path.sh
 hb=herringbone
 "$hb" simulate examples/paper002_startup_backlash_0.1.toml --out "$out/startup" --report --png --quiet >/dev/null
 "$hb" stiffness examples/paper001_stiffness_hub.toml --out "$out/stiffness" --report --png --quiet >/dev/null

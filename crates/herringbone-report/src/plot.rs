@@ -666,24 +666,11 @@ mod tests {
             .lines()
             .find(|l| l.contains("fill-opacity=\"0.88\""))
             .expect("a legend box");
-        let x: f64 = rect
-            .split("x=\"")
-            .nth(1)
-            .unwrap()
-            .split('"')
-            .next()
-            .unwrap()
-            .parse()
-            .unwrap();
-        let y: f64 = rect
-            .split("y=\"")
-            .nth(1)
-            .unwrap()
-            .split('"')
-            .next()
-            .unwrap()
-            .parse()
-            .unwrap();
+        let attr = |name: &str| -> f64 {
+            let v = rect.split(&format!(" {name}=\"")).nth(1).unwrap();
+            v.split('"').next().unwrap().parse().unwrap()
+        };
+        let (x, y) = (attr("x"), attr("y"));
         // Upper left or lower right: off the diagonal.
         let upper_right = x > 450.0 && y < 280.0;
         let lower_left = x < 450.0 && y > 280.0;
