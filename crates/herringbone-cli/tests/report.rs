@@ -34,6 +34,9 @@ const RUNS: &[(&str, &str, &[&str])] = &[
     ("simulate", "paper001_multibody.toml", &[]),
     ("modal", "paper000_marine_17x44.toml", &[]),
     ("modal", "paper001_shafts.toml", &[]),
+    // The stress plots (flank pressure maps, stress over a pass) are plot types
+    // of their own for the overlap and Chromium checks.
+    ("stress", "paper001_stress.toml", &[]),
     (
         "sweep",
         "paper000_marine_17x44.toml",
@@ -195,6 +198,23 @@ fn no_two_texts_overlap_in_any_plot() {
         }
     }
     assert!(bad.is_empty(), "{}", bad.join("\n"));
+}
+
+/// The start-up's steady spectra mark every mesh order of their band (0-10 f_m):
+/// the largest peaks of paper 002's start-up are at 7-9 f_m, where 1-5 were marked.
+#[test]
+fn startup_spectra_mark_every_mesh_order_of_their_band() {
+    let (_, dir) = outputs()
+        .iter()
+        .find(|(n, _)| n.contains("paper002_startup"))
+        .unwrap();
+    for file in ["speed_spectrum.svg", "force_spectrum.svg"] {
+        let svg = std::fs::read_to_string(dir.join(file)).unwrap();
+        assert!(svg.contains(">1 f_m = 48.0 Hz</text>"), "{file}");
+        for h in 2..=9 {
+            assert!(svg.contains(&format!(">{h} f_m</text>")), "{file}: {h} f_m");
+        }
+    }
 }
 
 #[test]
