@@ -121,9 +121,12 @@ impl HalfLanes {
         }
         let mut a = [0.0; LANES];
         let mut d = [0.0; LANES];
+        // An integer in [0, n − 1] (n a table length, < 2³¹): the conversion is
+        // exact. Through i32, whose saturating conversion is a few instructions
+        // across the lanes; to usize it is a dozen per lane (the 2⁶³ case).
+        let ii: [i32; LANES] = std::array::from_fn(|l| fi[l] as i32);
         for l in 0..LANES {
-            // An integer in [0, n − 1]: the conversion is exact.
-            let i = fi[l] as usize;
+            let i = ii[l] as usize;
             if let Some(&[a0, a1]) = self.tables[l].values.get(i..i + 2) {
                 a[l] = a0;
                 d[l] = a1 - a0;
@@ -150,7 +153,7 @@ impl HalfLanes {
 }
 
 /// One half's excitation of every lane at one time.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct Half {
     /// k_m as the RHS uses it (fused in the FMA copy).
     pub(crate) km: V,
@@ -161,7 +164,7 @@ pub(crate) struct Half {
 }
 
 /// Both halves' excitation of every lane at one time.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct Exc {
     pub(crate) left: Half,
     pub(crate) right: Half,

@@ -203,20 +203,28 @@ impl Lanes12 {
 
     /// The accelerations of every lane, `a = q̈(t, q, v)` with `exc` the
     /// excitation at t: the scalar `Model12::rhs_impl::<FMA>` operation for
-    /// operation (its other half, dq/dt = v, is `v` itself).
+    /// operation (its other half, dq/dt = v, is `v` itself). Each DOF's
+    /// acceleration goes to `put(i, a_i)` as soon as it is formed, so the RK4
+    /// stage can use it while it is in a register (see [`Rk4Lanes`]).
     #[inline(always)]
-    pub(crate) fn acc<const FMA: bool>(&self, exc: &Exc, q: &[V], v: &[V], a: &mut [V; 12]) {
+    pub(crate) fn acc<const FMA: bool>(
+        &self,
+        exc: &Exc,
+        q: &[V],
+        v: &[V],
+        mut put: impl FnMut(usize, V),
+    ) {
         let fm = fmadd::<FMA>;
         let (km1, fs1, km2, fs2) = (exc.left.km, exc.left.fs, exc.right.km, exc.right.fs);
         let (cb, rp, rg, b) = (self.cb, self.rp, self.rg, self.b);
-        let mesh = |x: &[V], sbd: V| {
-            let s = fm(neg(rg), x[5], fm(rp, x[2], sub(x[0], x[3])));
-            fm(cb, s, mul(sbd, sub(x[1], x[4])))
+        let mesh = |x0: V, x1: V, x2: V, x3: V, x4: V, x5: V, sbd: V| {
+            let s = fm(neg(rg), x5, fm(rp, x2, sub(x0, x3)));
+            fm(cb, s, mul(sbd, sub(x1, x4)))
         };
-        let d1 = mesh(&q[..6], self.sbd_pos);
-        let dd1 = mesh(&v[..6], self.sbd_pos);
-        let d2 = mesh(&q[6..12], self.sbd_neg);
-        let dd2 = mesh(&v[6..12], self.sbd_neg);
+        let d1 = mesh(q[0], q[1], q[2], q[3], q[4], q[5], self.sbd_pos);
+        let dd1 = mesh(v[0], v[1], v[2], v[3], v[4], v[5], self.sbd_pos);
+        let d2 = mesh(q[6], q[7], q[8], q[9], q[10], q[11], self.sbd_neg);
+        let dd2 = mesh(v[6], v[7], v[8], v[9], v[10], v[11], self.sbd_neg);
         let w1 = fm(self.c_m, dd1, mul(km1, dead_zone(d1, b)));
         let w2 = fm(self.c_m, dd2, mul(km2, dead_zone(d2, b)));
         let pz = fm(
@@ -247,105 +255,157 @@ impl Lanes12 {
             fz2,
             fm(fy2, rg, tq_g2),
         ];
-        for i in 0..12 {
-            let mut s = fm(self.neg_k[i], q[i], fm(self.neg_c[i], v[i], f[i]));
-            if i == 4 {
-                s = sub(s, gz);
-            } else if i == 10 {
-                s = add(s, gz);
-            }
-            a[i] = mul(s, self.inv[i]);
+        let s = |i: usize| fm(self.neg_k[i], q[i], fm(self.neg_c[i], v[i], f[i]));
+        // Written out rather than a loop with the coupling's two cases inside:
+        // with the stage's work in `put` the loop was no longer unrolled, and
+        // the branches on i ran at every DOF.
+        macro_rules! dof {
+            ($i:expr) => {
+                put($i, mul(s($i), self.inv[$i]))
+            };
+            ($i:expr, $g:expr) => {
+                put($i, mul($g, self.inv[$i]))
+            };
         }
+        dof!(0);
+        dof!(1);
+        dof!(2);
+        dof!(3);
+        dof!(4, sub(s(4), gz));
+        dof!(5);
+        dof!(6);
+        dof!(7);
+        dof!(8);
+        dof!(9);
+        dof!(10, add(s(10), gz));
+        dof!(11);
     }
 }
 
-/// The RK4 stage workspace of a batch: the stage states y₂ … y₄ (whose
-/// velocities are the velocity halves of k₂ … k₄) and the accelerations of
-/// k₁ … k₄ (k₁'s velocity half is y's own).
+/// The RK4 stage workspace of a batch: the accelerations of k₁, the sum
+/// k₂ + k₃ of the accelerations (`a23`), and the stage states y₂ … y₄ (whose
+/// velocities are the velocity halves of k₂ … k₄).
+///
+/// The stages are fused with the right-hand side: as [`Lanes12::acc`] forms
+/// DOF i's acceleration of stage j, the stage writes DOF i of y_{j+1} (its
+/// velocity y_v + c a_i and its position y_q + c v_i, with v_i stage j's
+/// velocity) and adds a_i into `a23`; stage 4 writes the update of DOF i. So no
+/// stage's accelerations are stored and re-read as a whole vector, and each
+/// value is used while in a register. Every value is still the scalar one: the
+/// same operations on the same operands, k₂ + k₃ summed first as in
+/// `rk4_combine` (tested in `batch/tests.rs`).
 #[derive(Debug, Clone)]
 pub(crate) struct Rk4Lanes {
     pub(crate) a1: [V; 12],
-    a2: [V; 12],
-    a3: [V; 12],
-    a4: [V; 12],
-    y2: [V; 24],
-    y3: [V; 24],
-    y4: [V; 24],
+    a23: [V; 12],
+    y2: [[V; 12]; 2],
+    y3: [[V; 12]; 2],
+    y4: [[V; 12]; 2],
 }
 
 impl Default for Rk4Lanes {
     fn default() -> Self {
+        let z = [[0.0; LANES]; 12];
         Rk4Lanes {
-            a1: [[0.0; LANES]; 12],
-            a2: [[0.0; LANES]; 12],
-            a3: [[0.0; LANES]; 12],
-            a4: [[0.0; LANES]; 12],
-            y2: [[0.0; LANES]; 24],
-            y3: [[0.0; LANES]; 24],
-            y4: [[0.0; LANES]; 24],
+            a1: z,
+            a23: z,
+            y2: [z, z],
+            y3: [z, z],
+            y4: [z, z],
         }
     }
 }
 
-/// `out = y + a k` per lane and state (the scalar `axpy_into`), with k's
-/// velocity half `kv` and acceleration half `ka`.
-#[inline(always)]
-fn stage<const FMA: bool>(out: &mut [V; 24], y: &[V; 24], a: &V, kv: &[V], ka: &[V; 12]) {
-    for i in 0..12 {
-        out[i] = fmadd::<FMA>(*a, kv[i], y[i]);
-    }
-    for i in 0..12 {
-        out[12 + i] = fmadd::<FMA>(*a, ka[i], y[12 + i]);
-    }
+/// The step's constants per lane: h, h/2 and h/6 (the scalar `Rk4::finish_step`'s
+/// `0.5 * h` and `h / 6.0`).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Steps {
+    pub(crate) h: V,
+    pub(crate) h2: V,
+    h6: V,
 }
 
-impl Rk4Lanes {
-    /// Stage 1 at `t` (its excitation `exc`): the accelerations into `a1`.
-    #[inline(always)]
-    pub(crate) fn first_stage<const FMA: bool>(&mut self, m: &Lanes12, exc: &Exc, y: &[V; 24]) {
-        m.acc::<FMA>(exc, &y[..12], &y[12..], &mut self.a1);
-    }
-
-    /// Stages 2–4 and the update from `t` by `h` (per lane), stage 1 already in
-    /// `a1` (the scalar `Rk4::finish_step` and `rk4_combine`).
-    #[inline(always)]
-    pub(crate) fn finish_step<const FMA: bool>(
-        &mut self,
-        m: &Lanes12,
-        t: &V,
-        h: &V,
-        y: &mut [V; 24],
-    ) {
-        let h2 = mul(splat(0.5), *h);
+impl Steps {
+    pub(crate) fn new(h: V) -> Self {
         let mut h6 = [0.0; LANES];
         for l in 0..LANES {
             h6[l] = h[l] / 6.0;
         }
-        let th2 = add(*t, h2);
-        let th = add(*t, *h);
-        let e2 = m.excitation::<FMA>(&th2);
-        stage::<FMA>(&mut self.y2, y, &h2, &y[12..], &self.a1);
-        m.acc::<FMA>(&e2, &self.y2[..12], &self.y2[12..], &mut self.a2);
-        stage::<FMA>(&mut self.y3, y, &h2, &self.y2[12..], &self.a2);
-        m.acc::<FMA>(&e2, &self.y3[..12], &self.y3[12..], &mut self.a3);
-        stage::<FMA>(&mut self.y4, y, h, &self.y3[12..], &self.a3);
-        let e4 = m.excitation::<FMA>(&th);
-        m.acc::<FMA>(&e4, &self.y4[..12], &self.y4[12..], &mut self.a4);
-        // Positions first: their k₁ is the old velocity.
-        for i in 0..12 {
-            let s = add(
-                fmadd::<FMA>(splat(2.0), add(self.y2[12 + i], self.y3[12 + i]), y[12 + i]),
-                self.y4[12 + i],
-            );
-            y[i] = fmadd::<FMA>(h6, s, y[i]);
+        Steps {
+            h,
+            h2: mul(splat(0.5), h),
+            h6,
         }
-        for i in 0..12 {
-            let s = add(
-                fmadd::<FMA>(splat(2.0), add(self.a2[i], self.a3[i]), self.a1[i]),
-                self.a4[i],
-            );
-            y[12 + i] = fmadd::<FMA>(h6, s, y[12 + i]);
+    }
+}
+
+/// The state as its position and velocity halves.
+#[inline(always)]
+pub(crate) fn halves(y: &[V; 24]) -> (&[V], &[V]) {
+    y.split_at(12)
+}
+
+impl Rk4Lanes {
+    /// Stage 1 at `t` (its excitation `exc`): the accelerations into `a1` and
+    /// y₂ = y + h/2 k₁ (the scalar `axpy_into`).
+    #[inline(always)]
+    pub(crate) fn first_stage<const FMA: bool>(
+        &mut self,
+        m: &Lanes12,
+        exc: &Exc,
+        st: &Steps,
+        y: &[V; 24],
+    ) {
+        let (yq, yv) = halves(y);
+        let Rk4Lanes { a1, y2, .. } = self;
+        m.acc::<FMA>(exc, yq, yv, |i, a| {
+            a1[i] = a;
+            y2[0][i] = fmadd::<FMA>(st.h2, yv[i], yq[i]);
+            y2[1][i] = fmadd::<FMA>(st.h2, a, yv[i]);
+        });
+    }
+
+    /// Stages 2–4 and the update of `y` (per lane), stage 1 already done by
+    /// [`Rk4Lanes::first_stage`], with `e2` the excitation at t + h/2 (stages 2
+    /// and 3) and `e4` at t + h: the scalar `Rk4::finish_step` and `rk4_combine`.
+    #[inline(always)]
+    pub(crate) fn finish_step<const FMA: bool>(
+        &mut self,
+        m: &Lanes12,
+        e2: &Exc,
+        e4: &Exc,
+        st: &Steps,
+        y: &mut [V; 24],
+    ) {
+        let fm = fmadd::<FMA>;
+        let Rk4Lanes {
+            a1,
+            a23,
+            y2,
+            y3,
+            y4,
+        } = self;
+        {
+            let (yq, yv) = halves(y);
+            m.acc::<FMA>(e2, &y2[0], &y2[1], |i, a| {
+                a23[i] = a;
+                y3[0][i] = fm(st.h2, y2[1][i], yq[i]);
+                y3[1][i] = fm(st.h2, a, yv[i]);
+            });
+            m.acc::<FMA>(e2, &y3[0], &y3[1], |i, a| {
+                a23[i] = add(a23[i], a);
+                y4[0][i] = fm(st.h, y3[1][i], yq[i]);
+                y4[1][i] = fm(st.h, a, yv[i]);
+            });
         }
+        let (q4, v4) = (&y4[0], &y4[1]);
+        m.acc::<FMA>(e4, q4, v4, |i, a| {
+            // The position's k₁ … k₄ are the stage velocities (k₁'s is y's own).
+            let sq = add(fm(splat(2.0), add(y2[1][i], y3[1][i]), y[12 + i]), v4[i]);
+            let sv = add(fm(splat(2.0), a23[i], a1[i]), a);
+            y[i] = fm(st.h6, sq, y[i]);
+            y[12 + i] = fm(st.h6, sv, y[12 + i]);
+        });
     }
 }
 

@@ -37,7 +37,7 @@ use herringbone_analysis as an;
 use herringbone_core::{Error, Result};
 use herringbone_geometry::GearPair;
 use herringbone_ode::{OdeSystem, SampleGrid};
-use kernel::{Lanes12, Rk4Lanes};
+use kernel::{Lanes12, Rk4Lanes, Steps};
 
 /// Trajectories per batch: 4 × f64 fill one 256-bit AVX2 register.
 pub const LANES: usize = 4;
@@ -319,10 +319,20 @@ struct Run {
     stride: u64,
 }
 
+/// Steps whose excitations are computed together before they are integrated
+/// (a divisor of the 64 between finiteness checks).
+const BLOCK: usize = 16;
+
 /// The scalar `Rk4::run_plain` with the `run_sampled` observer and the `Record`
 /// sink, for all lanes at once. A lane whose state becomes non-finite gets the
 /// scalar path's error at the same step; the others go on. Returns the number
 /// of samples written.
+///
+/// The excitations of [`BLOCK`] steps (at t, t + h/2 and t + h each) are
+/// computed first, in their own loop: they are functions of time alone, and
+/// the pulse's libm `sin` is a call after which no vector register survives,
+/// so inside the RK4 stages it would spill the whole stage state around every
+/// call.
 #[inline(always)]
 fn integrate<const FMA: bool>(
     m: &Lanes12,
@@ -334,6 +344,7 @@ fn integrate<const FMA: bool>(
 ) -> usize {
     let n_real = records.len();
     let mut ws = Rk4Lanes::default();
+    let st = Steps::new(run.h);
     let (mut next, mut j) = (run.first, 0usize);
     let t0 = 0.0_f64;
     let mut yl = [0.0; 24];
@@ -342,31 +353,47 @@ fn integrate<const FMA: bool>(
             out[i] = x[i][l];
         }
     };
-    for k in 0..run.n_steps {
-        let t: V = std::array::from_fn(|l| t0 + k as f64 * run.h[l]);
-        let e1 = m.excitation::<FMA>(&t);
-        ws.first_stage::<FMA>(m, &e1, y);
-        if k == next {
-            record(records, sl, &e1, y, &ws.a1, &t, j);
-            j += 1;
-            next += run.stride;
+    let time = |k: u64| -> V { std::array::from_fn(|l| t0 + k as f64 * run.h[l]) };
+    let mut ex = [[excite::Exc::default(); 3]; BLOCK];
+    let mut k0 = 0u64;
+    while k0 < run.n_steps {
+        let nb = (run.n_steps - k0).min(BLOCK as u64) as usize;
+        for (b, e) in ex.iter_mut().enumerate().take(nb) {
+            let t = time(k0 + b as u64);
+            // The scalar stage times t + h/2 and t + h (not t_{k+1} = (k + 1) h).
+            let (th2, th) = (add(t, st.h2), add(t, st.h));
+            *e = [
+                m.excitation::<FMA>(&t),
+                m.excitation::<FMA>(&th2),
+                m.excitation::<FMA>(&th),
+            ];
         }
-        ws.finish_step::<FMA>(m, &t, &run.h, y);
-        if k & 63 == 63 {
-            for l in 0..n_real {
-                if failed[l].is_none() && !(0..24).all(|i| y[i][l].is_finite()) {
-                    lane_of(y, l, &mut yl);
-                    failed[l] = Some(Error::solver(
-                        t[l] + run.h[l],
-                        &yl,
-                        "RK4: state became non-finite (step too large for the system's stiffness?)",
-                    ));
+        for (b, [e1, e2, e4]) in ex.iter().enumerate().take(nb) {
+            let k = k0 + b as u64;
+            ws.first_stage::<FMA>(m, e1, &st, y);
+            if k == next {
+                record(records, sl, e1, y, &ws.a1, &time(k), j);
+                j += 1;
+                next += run.stride;
+            }
+            ws.finish_step::<FMA>(m, e2, e4, &st, y);
+            if k & 63 == 63 {
+                for l in 0..n_real {
+                    if failed[l].is_none() && !(0..24).all(|i| y[i][l].is_finite()) {
+                        lane_of(y, l, &mut yl);
+                        failed[l] = Some(Error::solver(
+                            time(k)[l] + run.h[l],
+                            &yl,
+                            "RK4: state became non-finite (step too large for the system's stiffness?)",
+                        ));
+                    }
+                }
+                if failed.iter().all(Option::is_some) {
+                    return j;
                 }
             }
-            if failed.iter().all(Option::is_some) {
-                return j;
-            }
         }
+        k0 += nb as u64;
     }
     for l in 0..n_real {
         if failed[l].is_none() && !(0..24).all(|i| y[i][l].is_finite()) {
@@ -379,6 +406,12 @@ fn integrate<const FMA: bool>(
         }
     }
     j
+}
+
+/// Per-lane sum (the step times' t + h/2 and t + h).
+#[inline(always)]
+fn add(a: V, b: V) -> V {
+    std::array::from_fn(|l| a[l] + b[l])
 }
 
 /// Sample `j` of every lane into its record: what the scalar `Record` sink
