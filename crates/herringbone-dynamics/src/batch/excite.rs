@@ -29,31 +29,36 @@ use crate::twelve::Params12;
 /// One value per lane.
 pub(crate) type V = [f64; LANES];
 
-/// One lane's stiffness table as [`PhaseTable`] stores it: the n samples and
-/// the first repeated at the end, so an interval `i ≤ n − 1` reads `i, i + 1`.
+/// One lane's stiffness table as interval pairs (k_i, k_{i+1} − k_i) for
+/// i = 0 … n − 1, k_n = k_0 (as [`PhaseTable`] repeats the first sample): the
+/// read is one 16-byte load per lane, and the difference the scalar
+/// `at_fraction_fma` forms at every call is the same IEEE subtraction done
+/// once here.
 #[derive(Debug, Clone)]
 struct Table {
-    values: Vec<f64>,
+    pairs: Vec<[f64; 2]>,
 }
 
 impl Table {
     /// From the validated table (the same values [`PhaseTable::new`] keeps).
     fn of(t: &PhaseTable) -> Self {
         let s = t.samples();
-        let mut values = s.to_vec();
-        values.push(s[0]);
-        Table { values }
+        let next = s.iter().skip(1).chain(s.first());
+        Table {
+            pairs: s.iter().zip(next).map(|(&a, &b)| [a, b - a]).collect(),
+        }
     }
 }
 
 /// The tables and pulses of one helical half of every lane.
 #[derive(Debug, Clone)]
 pub(crate) struct HalfLanes {
-    tables: Vec<Table>,
+    /// In the struct, not behind a `Vec`: one pointer less to chase per read.
+    tables: [Table; LANES],
     /// n and n − 1 per lane.
     nf: V,
     lastf: V,
-    pulses: Vec<Pulse>,
+    pulses: [Pulse; LANES],
     /// The pulse width per lane as a phase fraction (0 without a pulse: no
     /// φ ≥ 0 is inside).
     wfrac: V,
@@ -70,10 +75,10 @@ impl HalfLanes {
         let lastf = std::array::from_fn(|l| tables[l].len().saturating_sub(1) as f64);
         let wfrac = std::array::from_fn(|l| pulses[l].window().map_or(0.0, |(_, end)| end));
         HalfLanes {
-            tables: tables.iter().map(Table::of).collect(),
+            tables: std::array::from_fn(|l| Table::of(&tables[l])),
             nf,
             lastf,
-            pulses,
+            pulses: std::array::from_fn(|l| pulses[l].clone()),
             wfrac,
             stagger,
         }
@@ -127,9 +132,9 @@ impl HalfLanes {
         let ii: [i32; LANES] = std::array::from_fn(|l| fi[l] as i32);
         for l in 0..LANES {
             let i = ii[l] as usize;
-            if let Some(&[a0, a1]) = self.tables[l].values.get(i..i + 2) {
+            if let Some(&[a0, d0]) = self.tables[l].pairs.get(i) {
                 a[l] = a0;
-                d[l] = a1 - a0;
+                d[l] = d0;
             }
         }
         let mut km = [0.0; LANES];

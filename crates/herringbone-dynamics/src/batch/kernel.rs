@@ -217,8 +217,9 @@ impl Lanes12 {
         let fm = fmadd::<FMA>;
         let (km1, fs1, km2, fs2) = (exc.left.km, exc.left.fs, exc.right.km, exc.right.fs);
         let (cb, rp, rg, b) = (self.cb, self.rp, self.rg, self.b);
+        let neg_rg = neg(rg);
         let mesh = |x0: V, x1: V, x2: V, x3: V, x4: V, x5: V, sbd: V| {
-            let s = fm(neg(rg), x5, fm(rp, x2, sub(x0, x3)));
+            let s = fm(neg_rg, x5, fm(rp, x2, sub(x0, x3)));
             fm(cb, s, mul(sbd, sub(x1, x4)))
         };
         let d1 = mesh(q[0], q[1], q[2], q[3], q[4], q[5], self.sbd_pos);
