@@ -171,3 +171,56 @@ fn unsupported_cases_are_named_and_refused() {
     ]);
     assert!(r[0].is_ok() && r[1].is_err());
 }
+
+#[test]
+fn table_pairs_read_the_scalar_table_bit_for_bit() {
+    // The batch reads (k_i, k_{i+1} − k_i) formed once and clamps the index in
+    // floating point; the scalar `at_fraction_fma` subtracts at every call and
+    // clamps an i32. Tolerance 0: the same IEEE operations on the same values.
+    // Tables of 2, 5, 64 and 7 samples with values of mixed magnitude (the
+    // subtraction rounds), read at phases that cover every interval, its ends
+    // and the wrap to k_0, plain and fused.
+    use crate::excitation::{phase_fraction0, MeshInPulse, PhaseTable, Pulse};
+    let lens = [2usize, 5, 64, 7];
+    let tables: Vec<PhaseTable> = lens
+        .iter()
+        .map(|&n| {
+            let v: Vec<f64> = (0..n)
+                .map(|i| 3.1e8 * (1.0 + 0.37 * (i as f64 * 1.7).sin()) + 0.1 / (i as f64 + 0.3))
+                .collect();
+            PhaseTable::new(&v, "k").unwrap()
+        })
+        .collect();
+    let pulses: Vec<Pulse> = (0..LANES).map(|_| Pulse::new(&MeshInPulse::None)).collect();
+    let half = excite::HalfLanes::new(&tables, pulses, None);
+    let inv_tm: V = [1.0 / 1.7e-3, 1.0 / 0.9e-3, 1.0 / 2.3e-3, 1.0 / 1.1e-3];
+    // The fused reads use `f64::mul_add`, exact on every target (in software
+    // without FMA hardware), so both copies are checked everywhere.
+    for k in 0..5000 {
+        let t: V = std::array::from_fn(|l| k as f64 * 1.37e-3 / inv_tm[l]);
+        let (fused, plain) = (half.at::<true>(&t, &inv_tm), half.at::<false>(&t, &inv_tm));
+        for l in 0..LANES {
+            let fr = phase_fraction0(t[l], inv_tm[l]);
+            let (want_fused, want_plain) = (
+                tables[l].at_fraction_fma::<true>(fr),
+                tables[l].at_fraction_fma::<false>(fr),
+            );
+            let bits = |x: f64| x.to_bits();
+            assert_eq!(
+                bits(fused.km[l]),
+                bits(want_fused),
+                "lane {l}, step {k}, φ {fr}"
+            );
+            assert_eq!(
+                bits(plain.km[l]),
+                bits(want_plain),
+                "lane {l}, step {k}, φ {fr}"
+            );
+            assert_eq!(
+                bits(fused.km_plain[l]),
+                bits(want_plain),
+                "lane {l}, step {k}"
+            );
+        }
+    }
+}
