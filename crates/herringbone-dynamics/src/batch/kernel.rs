@@ -19,12 +19,14 @@
 //! `herringbone_ode::rk::Rk4`: y_{k+1} = y_k + h/6 (k₁ + 2 (k₂ + k₃) + k₄).
 //!
 //! The excitations (k_m, F_s) come from [`super::excite`], computed once per
-//! distinct time: stages 2 and 3 of a step share t + h/2, so a step reads the
+//! distinct time and ahead of the stages (`batch::integrate` does a block of
+//! steps at a time): stages 2 and 3 of a step share t + h/2, so a step reads the
 //! tables three times, not four (the scalar path reads them at every RHS call;
-//! the values are the same, being functions of t alone). The stages keep only
-//! the accelerations: the velocity half of k_j is the velocity half of the
-//! stage state y_j it was evaluated at (the scalar RHS copies it: dq/dt = v),
-//! so it is read from there instead of copied.
+//! the values are the same, being functions of t alone). The stages are fused
+//! into the right-hand side ([`Rk4Lanes`]): each DOF's acceleration goes
+//! straight into the next stage's state and the k₂ + k₃ sum; the velocity half
+//! of k_j is the velocity half of the stage state y_j it was evaluated at (the
+//! scalar RHS copies it: dq/dt = v), so it is read from there instead of copied.
 
 use super::excite::{dead_zone1, Exc, HalfLanes, V};
 use super::LANES;
