@@ -24,6 +24,7 @@
 #![allow(clippy::manual_is_multiple_of, clippy::collapsible_if)]
 
 pub mod batch;
+pub mod bearing;
 pub mod cycle_pulse;
 pub mod excitation;
 pub mod long;

@@ -287,4 +287,8 @@ impl<M: GearModel> GearModel for Nondim<M> {
     fn dof_names(&self) -> &'static [&'static str] {
         self.inner.dof_names()
     }
+    /// The inner model's channels, their coefficients times D (the run pushes ȳ).
+    fn bearing_channels(&self) -> crate::bearing::BearingStats {
+        self.inner.bearing_channels().scaled(&self.scale)
+    }
 }

@@ -11,6 +11,7 @@
 //! samples, so the RMS-only path used by benchmarks and sweeps and the full
 //! recording path share one monomorphised loop.
 
+use crate::bearing::BearingStats;
 use herringbone_core::{check, Error, Result};
 use herringbone_ode::bdf::{Bdf, BdfOptions};
 use herringbone_ode::rk::{Dp54, Rk4};
@@ -52,6 +53,11 @@ pub trait GearModel: OdeSystem {
     fn default_atol(&self, scale: f64) -> Vec<f64>;
     /// Names of the DOFs (the first half of the state).
     fn dof_names(&self) -> &'static [&'static str];
+    /// The bearing channels of the model ([`crate::bearing`]), before any sample;
+    /// none for a model without bearing DOFs.
+    fn bearing_channels(&self) -> BearingStats {
+        BearingStats::default()
+    }
 }
 
 /// The integration method.
@@ -247,6 +253,10 @@ pub struct Record {
     pub poincare_states: Vec<f64>,
     /// Samples per period (to find the Poincaré points).
     pub samples_per_period: usize,
+    /// Each bearing's force statistics over the kept samples (accumulated, no
+    /// series; empty for a model without bearing DOFs).
+    #[serde(default)]
+    pub bearings: BearingStats,
 }
 
 impl Record {
@@ -262,6 +272,7 @@ impl Record {
             stiffness: v(),
             poincare_states: Vec::new(),
             samples_per_period: spp,
+            bearings: BearingStats::default(),
         }
     }
 }
@@ -279,6 +290,7 @@ impl<M: GearModel + ?Sized> Sink<M> for Record {
             self.force[h].push(ms.force[h]);
         }
         self.stiffness.push(ms.stiffness[0]);
+        self.bearings.push(y);
         if j % crate::progress::EVERY == 0 {
             crate::progress::set_done(j as u64);
         }
@@ -387,6 +399,7 @@ pub fn run_record<M: GearModel>(
 ) -> Result<(Record, Counters)> {
     let n = (settings.keep_cycles as usize) * settings.samples_per_period as usize;
     let mut rec = Record::with_capacity(n, settings.samples_per_period as usize);
+    rec.bearings = model.bearing_channels();
     rec.poincare_states
         .reserve(settings.keep_cycles as usize * model.dim());
     crate::progress::set_total(n as u64);

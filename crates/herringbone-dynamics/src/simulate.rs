@@ -8,6 +8,7 @@
 //! [`SimulateOutcome`] holds the summary (its serialisation is `simulate --json`),
 //! the time series, the spectra and the Poincaré section the report renders.
 
+use crate::bearing::{BearingStats, Direction};
 use crate::nondim::Nondim;
 use crate::params::{self, right_on_common_phase, Upstream};
 use crate::settings::{DynamicsSettings, ModelKind};
@@ -90,6 +91,39 @@ pub struct SimulateSummary {
     /// repeats every mesh cycle).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shaft_orders: Option<Vec<ShaftOrderLine>>,
+    /// 12-DOF: the largest force k_b x + c_b ẋ a line-of-action bearing of one
+    /// half carries over the kept samples, pinion or gear (N; [`crate::bearing`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub peak_bearing_force_n: Option<f64>,
+    /// 12-DOF: the largest axial force one half's axial bearing carries (the
+    /// gear's; the pinion's too when it has one) (N).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub peak_axial_bearing_force_n: Option<f64>,
+    /// 12-DOF: the largest line-of-action bearing force of a pinion half (N).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub peak_bearing_force_pinion_n: Option<f64>,
+    /// 12-DOF: the largest line-of-action bearing force of a gear half (N).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub peak_bearing_force_gear_n: Option<f64>,
+    /// 12-DOF: the largest axial bearing force of a gear half (N).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub peak_axial_bearing_force_gear_n: Option<f64>,
+    /// 12-DOF: the largest axial force of the gear's two halves' bearings
+    /// together, |F_gz1 + F_gz2| (N): the herringbone's halves push the gear
+    /// apart alike, so this is what their difference leaves on the body.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub peak_net_axial_bearing_force_gear_n: Option<f64>,
+    /// 12-DOF with a pinion axial bearing: the largest axial bearing force of a
+    /// pinion half (N).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub peak_axial_bearing_force_pinion_n: Option<f64>,
+    /// 12-DOF with a pinion axial bearing: |F_pz1 + F_pz2| at its largest (N).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub peak_net_axial_bearing_force_pinion_n: Option<f64>,
+    /// 12-DOF: every bearing channel (each half, and each body's halves together)
+    /// with its peak, mean, RMS and extremes over the kept samples.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bearing_forces: Option<Vec<crate::bearing::BearingForce>>,
 }
 
 /// A mesh-acceleration line at a shaft order (deviations per tooth).
@@ -346,6 +380,32 @@ pub fn simulate(
     Ok(out)
 }
 
+/// The summary with the bearing-force keys of `b` (unchanged without channels
+/// or samples).
+fn with_bearing_forces(mut s: SimulateSummary, b: &BearingStats) -> SimulateSummary {
+    use crate::bearing::Direction::{Axial, LineOfAction};
+    if b.is_empty() || b.n == 0 {
+        return s;
+    }
+    let peak = |body: Option<&str>, dir: Direction, per_half: bool| {
+        b.peak_of(|c| {
+            c.direction == dir
+                && c.per_half == per_half
+                && body.is_none_or(|n| c.bearing.starts_with(n))
+        })
+    };
+    s.peak_bearing_force_n = peak(None, LineOfAction, true);
+    s.peak_axial_bearing_force_n = peak(None, Axial, true);
+    s.peak_bearing_force_pinion_n = peak(Some("pinion"), LineOfAction, true);
+    s.peak_bearing_force_gear_n = peak(Some("gear"), LineOfAction, true);
+    s.peak_axial_bearing_force_gear_n = peak(Some("gear"), Axial, true);
+    s.peak_net_axial_bearing_force_gear_n = peak(Some("gear"), Axial, false);
+    s.peak_axial_bearing_force_pinion_n = peak(Some("pinion"), Axial, true);
+    s.peak_net_axial_bearing_force_pinion_n = peak(Some("pinion"), Axial, false);
+    s.bearing_forces = Some(b.summary());
+    s
+}
+
 /// The error of a lumped analysis asked of a `model.kind = "multibody"` case.
 pub(crate) fn multibody_error(what: &str) -> Error {
     Error::input(
@@ -541,7 +601,17 @@ pub(crate) fn outcome<M: GearModel>(
             })
             .collect(),
         shaft_orders: None,
+        peak_bearing_force_n: None,
+        peak_axial_bearing_force_n: None,
+        peak_bearing_force_pinion_n: None,
+        peak_bearing_force_gear_n: None,
+        peak_axial_bearing_force_gear_n: None,
+        peak_net_axial_bearing_force_gear_n: None,
+        peak_axial_bearing_force_pinion_n: None,
+        peak_net_axial_bearing_force_pinion_n: None,
+        bearing_forces: None,
     };
+    let summary = with_bearing_forces(summary, &r.bearings);
     let poincare = PoincareSection {
         time_s: an::poincare(&r.time_s, spp, 0),
         delta_1_m: an::poincare(&r.delta[0], spp, 0),

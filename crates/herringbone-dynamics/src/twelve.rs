@@ -21,6 +21,7 @@
 //! impact can be staggered by a fraction of the mesh period (`stagger`), which
 //! breaks the halves' symmetry as manufacturing would.
 
+use crate::bearing::{BearingChannel, BearingStats};
 use crate::excitation::{phase_fraction, phase_fraction0, MeshInPulse, PhaseTable, Pulse};
 use crate::long::LongExcitation;
 use crate::sim::{GearModel, MeshState};
@@ -641,6 +642,35 @@ impl GearModel for Model12 {
             a.push(a[i] * w);
         }
         a
+    }
+    /// Along the line of action each half of each body on k_py, c_py (pinion) or
+    /// k_gy, c_gy (gear), and both halves of the body together; axially the
+    /// gear's halves on k_gz, c_gz and the pinion's on k_pz, c_pz (only with a
+    /// pinion axial bearing: the floating pinion has none), likewise.
+    fn bearing_channels(&self) -> BearingStats {
+        use crate::bearing::Direction::{Axial, LineOfAction};
+        let p = &self.params;
+        let mut ch = Vec::with_capacity(12);
+        let mut body = |name: &str, dir, (i1, i2): (usize, usize), k: f64, c: f64| {
+            ch.push(BearingChannel::new(
+                &format!("{name}_1"),
+                dir,
+                &[(i1, k, c)],
+            ));
+            ch.push(BearingChannel::new(
+                &format!("{name}_2"),
+                dir,
+                &[(i2, k, c)],
+            ));
+            ch.push(BearingChannel::new(name, dir, &[(i1, k, c), (i2, k, c)]));
+        };
+        body("pinion", LineOfAction, (0, 6), p.k_py, p.c_py);
+        body("gear", LineOfAction, (3, 9), p.k_gy, p.c_gy);
+        if p.k_pz != 0.0 || p.c_pz != 0.0 {
+            body("pinion", Axial, (1, 7), p.k_pz, p.c_pz);
+        }
+        body("gear", Axial, (4, 10), p.k_gz, p.c_gz);
+        BearingStats::new(12, ch)
     }
     fn dof_names(&self) -> &'static [&'static str] {
         &[

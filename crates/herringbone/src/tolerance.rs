@@ -32,8 +32,8 @@
 //!   1.96/√(n − 1) of ρ under independence.
 //!
 //! ## Peak root stress and bearing forces ([`Derivation`])
-//! The 12-DOF run reports the dynamic factor K_v = W_max / W_static and the peak
-//! dynamic mesh force W_max of a half, but neither a root stress nor a bearing force,
+//! The 12-DOF run reports the dynamic factor K_v = W_max / W_static, the peak
+//! dynamic mesh force W_max of a half and its bearing forces, but no root stress,
 //! so each sample's outcome is completed before the statistics:
 //! * **peak root stress** σ_F of the pinion and of the gear (the larger of the two
 //!   halves): the ISO 6336-3 tooth-root stress σ_F = σ_F0 K_A K_v K_Fβ K_Fα of the
@@ -45,14 +45,20 @@
 //!   helix slopes of the two flanks add, as in the LTCA; K_Hβ, K_Fβ); the rating's
 //!   accuracy grade is the study's (its ISO 1328-1:1995 tolerances are only used where
 //!   no drawn value replaces them);
-//! * **peak bearing forces** of the 12-DOF model, quasi-statically: a half's mesh force
-//!   W acts on each body along the line of action with cos β W (the bearing springs
-//!   k_py, k_gy) and axially with sin β W (k_gz; the floating pinion has no axial
-//!   bearing), so the peaks are cos β W_max (`peak_bearing_force_n`, each body, per
-//!   half) and |sin β| W_max (`peak_axial_bearing_force_n`, the gear, per half). The
-//!   bodies' inertia m ÿ is neglected (exact below the bodies' bearing resonances);
-//!   the 12-DOF run records no body displacement, so a dynamic bearing force is not
-//!   available. Both are W_max times a constant: their rank correlations equal those
+//! * **peak bearing forces**: the 12-DOF run's own, dynamic: each half-body's
+//!   support force F_b = k_b x + c_b ẋ over the kept cycles
+//!   ([`herringbone_dynamics::bearing`]; `peak_bearing_force_n` along the line of
+//!   action and `peak_axial_bearing_force_n` axially, the largest over the bearings,
+//!   and per body `peak_bearing_force_pinion_n`, `peak_bearing_force_gear_n`,
+//!   `peak_axial_bearing_force_gear_n`, `peak_net_axial_bearing_force_gear_n`).
+//!   Only an outcome without them (the 6-DOF and torsional models) gets the
+//!   **quasi-static estimate**, stated as an assumption in the notes: a half's mesh
+//!   force W acts on each body along the line of action with cos β W and axially
+//!   with sin β W, so the peaks are cos β W_max (`peak_bearing_force_n`) and
+//!   |sin β| W_max (`peak_axial_bearing_force_n`). It neglects the bodies' inertia
+//!   m ẍ (exact below the bearing resonances) and, axially, the shaft between the
+//!   halves, which takes the share 2 k_gz12 / (k_gz + 2 k_gz12) of it (an upper
+//!   bound); both are W_max times a constant, so their rank correlations equal those
 //!   of `max_dynamic_mesh_force_n`.
 //!
 //! An analysis that reports its own root stress or bearing force keys keeps them (a
@@ -103,7 +109,8 @@ pub const OUTPUT_KEYS: &[&str] = &[
 /// The peak root stresses [`Derivation`] adds (pinion, gear).
 pub const ROOT_STRESS_KEYS: [&str; 2] =
     ["peak_root_stress_pinion_mpa", "peak_root_stress_gear_mpa"];
-/// The quasi-static peak bearing forces [`Derivation`] adds (line of action, axial).
+/// The peak bearing forces of the 12-DOF run, which [`Derivation`] estimates
+/// quasi-statically for an outcome without them (line of action, axial).
 pub const BEARING_KEYS: [&str; 2] = ["peak_bearing_force_n", "peak_axial_bearing_force_n"];
 
 /// What completes each sample's outcome with a peak root stress and bearing forces
@@ -157,8 +164,9 @@ impl Derivation {
         rs
     }
 
-    /// Add the peak root stresses and bearing forces to a sample's outcome object
-    /// (keys it already has are kept); the error of the rating, if it failed.
+    /// Add the peak root stresses and, to an outcome without its own, the
+    /// quasi-static bearing forces to a sample's outcome object (keys it already
+    /// has are kept); the error of the rating, if it failed.
     pub fn apply(&self, sample: u64, v: &mut Value) -> std::result::Result<(), String> {
         let Some(obj) = v.as_object_mut() else {
             return Ok(());
@@ -201,11 +209,18 @@ pub fn summarize_study(
 ) -> Result<ToleranceSummary> {
     let sizes = gear_sizes(inputs)?;
     let mut notes = Vec::new();
+    // Samples whose outcome had its own bearing forces, and those estimated.
+    let (mut from_run, mut quasi) = (0usize, 0usize);
     match Derivation::new(inputs, grade, seed) {
         Ok(d) => {
             let mut first_err: Option<(u64, String)> = None;
             for (s, r) in points.iter_mut() {
                 if let Ok(v) = r {
+                    match v.get(BEARING_KEYS[0]) {
+                        Some(_) => from_run += 1,
+                        None if v.get("max_dynamic_mesh_force_n").is_some() => quasi += 1,
+                        None => {}
+                    }
                     if let Err(e) = d.apply(*s, v) {
                         first_err.get_or_insert((*s, e));
                     }
@@ -217,7 +232,9 @@ pub fn summarize_study(
                 ));
             }
         }
-        Err(e) => notes.push(format!("no peak root stress or bearing force: {e}")),
+        Err(e) => notes.push(format!(
+            "no peak root stress (nor a quasi-static bearing force): {e}"
+        )),
     }
     let mut summary = summarize(&inputs.case.file, grade, seed, sizes, &points);
     let has = |k: &str| summary.outputs.iter().any(|o| o.key == k);
@@ -226,10 +243,15 @@ pub fn summarize_study(
             "peak root stress: ISO 6336-3 sigma_F of the case's [rating] with K_v = max(1, dynamic_factor) of each sample and its drawn f_pb = max|f_pt| cos(alpha_t), f_falpha, f_ma per half (rating.accuracy_grade = {grade} where no drawn value replaces it; a given rating.base_pitch_deviation_um, profile_form_deviation_um or f_ma_um is replaced by the draw)"
         ));
     }
-    if has(BEARING_KEYS[0]) {
-        notes.push(
-            "peak bearing forces: quasi-static, cos(beta) W_max along the line of action (each body, per half) and |sin(beta)| W_max axial (the gear, per half); the bodies' inertia is neglected (the 12-DOF run records no body displacement), so they rank as max_dynamic_mesh_force_n does".to_string(),
-        );
+    if has(BEARING_KEYS[0]) && from_run > 0 {
+        notes.push(format!(
+            "peak bearing forces: from the run ({from_run} samples), k_b x + c_b xdot of each half-body's bearing over the kept cycles (dynamic: inertia, damping and the shaft between the halves included)"
+        ));
+    }
+    if has(BEARING_KEYS[0]) && quasi > 0 {
+        notes.push(format!(
+            "peak bearing forces: quasi-static for {quasi} samples whose analysis reports none (assumed): cos(beta) W_max along the line of action (each body, per half) and |sin(beta)| W_max axial (the gear, per half); the bodies' inertia and the shaft between the halves are neglected, so they rank as max_dynamic_mesh_force_n does"
+        ));
     }
     summary.notes.extend(notes);
     Ok(summary)

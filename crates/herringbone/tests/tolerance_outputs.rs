@@ -136,3 +136,49 @@ fn summary_lists_the_derived_outputs_and_says_how() {
     assert!(s.notes.iter().any(|n| n.contains("ISO 6336-3")));
     assert!(s.notes.iter().any(|n| n.contains("quasi-static")));
 }
+
+#[test]
+fn a_runs_own_bearing_forces_are_used_and_said_so() {
+    // A 12-DOF outcome carries its dynamic bearing forces: they are the study's
+    // outputs as they are (not cos β W_max), with every per-body key, and the notes
+    // say where they came from and state no quasi-static estimate.
+    let (inputs, beta) = study(6);
+    let points: Vec<(u64, Result<Value, String>)> = (0..12)
+        .map(|i| {
+            let w = 20_000.0 + 100.0 * i as f64;
+            let mut v = outcome(1.1 + 0.01 * i as f64, w);
+            let m = v.as_object_mut().unwrap();
+            // A dynamic peak above the quasi-static one, not proportional to W_max.
+            let f = 1.2 * beta.cos() * w + 50.0 * ((i * 7) % 5) as f64;
+            m.insert(BEARING_KEYS[0].into(), json!(f));
+            m.insert(BEARING_KEYS[1].into(), json!(0.3 * f));
+            m.insert("peak_bearing_force_gear_n".into(), json!(f));
+            m.insert(
+                "peak_net_axial_bearing_force_gear_n".into(),
+                json!(10.0 + i as f64),
+            );
+            (i, Ok(v))
+        })
+        .collect();
+    let first = points[0].1.as_ref().unwrap()[BEARING_KEYS[0]]
+        .as_f64()
+        .unwrap();
+    let s = tolerance::summarize_study(&inputs, 6, 7, points).unwrap();
+    let stats = |k: &str| s.outputs.iter().find(|o| o.key == k).unwrap();
+    assert_eq!(stats(BEARING_KEYS[0]).min, first);
+    for k in [
+        "peak_bearing_force_gear_n",
+        "peak_net_axial_bearing_force_gear_n",
+    ] {
+        assert_eq!(stats(k).n, 12, "{k}");
+    }
+    assert!(s
+        .notes
+        .iter()
+        .any(|n| n.contains("from the run (12 samples)")));
+    assert!(
+        !s.notes.iter().any(|n| n.contains("quasi-static")),
+        "{:?}",
+        s.notes
+    );
+}

@@ -227,6 +227,7 @@ fn sized_record(s: &DynamicsSettings, dim: usize) -> Record {
         stiffness: v(),
         poincare_states: Vec::with_capacity(s.run.keep_cycles as usize * dim),
         samples_per_period: s.run.samples_per_period as usize,
+        bearings: Default::default(),
     }
 }
 
@@ -276,7 +277,10 @@ fn run_lanes(lanes: &[Lane]) -> Vec<(usize, Result<SimulateOutcome>)> {
         }
     }
     let mut records: Vec<Record> = (0..n_real)
-        .map(|l| sized_record(lanes[l].settings, 24))
+        .map(|l| Record {
+            bearings: lanes[l].model.bearing_channels(),
+            ..sized_record(lanes[l].settings, 24)
+        })
         .collect();
     let mut failed: Vec<Option<Error>> = vec![None; n_real];
     let sl = SampleLanes::new(&params);
@@ -413,6 +417,11 @@ fn record(
             put(&mut r.force[h], s.force[h][l]);
         }
         put(&mut r.stiffness, s.stiffness[l]);
+        if !r.bearings.is_empty() {
+            // The scalar Record's bearing forces, from this lane's state.
+            let yl: [f64; 24] = std::array::from_fn(|i| y[i][l]);
+            r.bearings.push(&yl);
+        }
         if j % r.samples_per_period == 0 {
             r.poincare_states.extend(y.iter().map(|x| x[l]));
         }
