@@ -8,76 +8,21 @@
 //! docs/performance.md ("Deviations over the hunting period").
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use herringbone_contact::{PeriodModel, StiffnessSettings};
-use herringbone_dynamics::params::{long_excitation, External, Upstream};
-use herringbone_dynamics::settings::DynamicsSettings;
-use herringbone_dynamics::sim::{run_record, Atol, Method, RunSettings};
-use herringbone_dynamics::twelve::Model12;
-use herringbone_geometry::deviation::PairDeviations;
+use herringbone_dynamics::sim::run_record;
 use std::hint::black_box;
 
-const CASE: &str = include_str!("../../../examples/paper000_marine_17x44.toml");
-
-/// Deterministic deviations of grade-6 size (a few µm): pitch, slopes, form,
-/// runout on both gears.
-fn deviations() -> PairDeviations {
-    let mut d = PairDeviations::zero(17, 44);
-    let mut x = 0x9e3779b97f4a7c15u64;
-    let mut r = || {
-        x ^= x << 13;
-        x ^= x >> 7;
-        x ^= x << 17;
-        (x >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    };
-    for g in [&mut d.pinion, &mut d.gear] {
-        for h in 0..2 {
-            for t in g.halves[h].iter_mut() {
-                t.f_pt = 6e-6 * r();
-                t.f_ha = 8e-6 * r();
-                t.f_fa = 4e-6 * (r() + 0.5);
-                t.f_hb = 8e-6 * r();
-            }
-            let m = g.halves[h].iter().map(|t| t.f_pt).sum::<f64>() / g.halves[h].len() as f64;
-            g.halves[h].iter_mut().for_each(|t| t.f_pt -= m);
-        }
-        g.runout.eccentricity = 8e-6;
-        g.runout.phase = 0.3;
-    }
-    d
-}
+#[path = "common/hunting.rs"]
+mod hunting;
 
 fn bench(c: &mut Criterion) {
-    let doc = herringbone_core::Doc::parse(CASE, "paper000_marine_17x44.toml").unwrap();
-    let pair = herringbone_geometry::from_doc(&doc).unwrap();
-    let st = StiffnessSettings::from_doc(&doc).unwrap();
-    let (cycle, model) = PeriodModel::new(&pair, &st).unwrap();
-    let dev = deviations();
-    let period = model.evaluate(&dev, 748).unwrap();
-    let ds = DynamicsSettings::from_doc(&doc).unwrap();
-    let p = ds.params12(Some(&pair), &External::default()).unwrap();
-    let up = Upstream {
-        cycle: Some(&cycle),
-        period: Some(&period),
-        ..Default::default()
-    };
-    let (long, _) = long_excitation(&up, &p).unwrap().unwrap();
-    let m12 = Model12::new(p).unwrap().with_long(long);
-    let dp54 = RunSettings {
-        discard_cycles: 0,
-        keep_cycles: 748,
-        samples_per_period: 100,
-        method: Method::Dp54 {
-            rtol: 1e-6,
-            atol: Atol::Scale(1e-12),
-        },
-        ..RunSettings::default()
-    };
-    let rk4 = RunSettings {
-        method: Method::Rk4 {
-            steps_per_period: 200,
-        },
-        ..dp54.clone()
-    };
+    let hunting::Hunting {
+        model,
+        dev,
+        period,
+        m12,
+        dp54,
+        rk4,
+    } = hunting::setup();
     let mut g = c.benchmark_group("deviations_paper000_748");
     g.sample_size(10);
     let mut out = period.clone();
