@@ -3,6 +3,9 @@
 //! deterministic grade-6-sized deviations: what benches/deviations.rs times and
 //! examples/hunting_period_run.rs runs once under callgrind.
 
+// The example reads only the model and run settings; the bench reads all.
+#![allow(dead_code)]
+
 use herringbone_contact::{MeshPeriod, PeriodModel, StiffnessSettings};
 use herringbone_dynamics::params::{long_excitation, External, Upstream};
 use herringbone_dynamics::settings::DynamicsSettings;
