@@ -7,6 +7,9 @@ import numpy as np
 import numpy.typing as npt
 
 __version__: str
+build_profile: str
+"""``"release"`` or ``"dev"``: the Cargo profile that built this extension."""
+
 
 class InputError(ValueError):
     """A value of the case (or of a call) is not allowed."""
@@ -123,5 +126,7 @@ def tolerance_summary(case: Case, grade: int, seed: int, points_json: str) -> st
     ``deviations.grade``/``deviations.seed`` set; ``points_json`` is a JSON list of
     ``{"sample": i, "result": {...} | null, "error": str | null}``, one per sample.
     Each result is first completed with the sample's peak root stress (ISO 6336-3,
-    K_v from its ``dynamic_factor``) and quasi-static peak bearing forces. Raises
+    K_v from its ``dynamic_factor``) and, for an analysis without its own (the 6-DOF
+    and torsional models; the 12-DOF reports them), quasi-static peak bearing forces.
+    Raises
     :class:`InputError` for a bad grade or seed or malformed ``points_json``."""

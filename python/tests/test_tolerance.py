@@ -50,15 +50,26 @@ def test_study_has_every_part(case, local):
     keys = [o["key"] for o in s["outputs"]]
     assert keys[:3] == ["rms_mesh_acceleration_m_s2", "rms_axial_acceleration_m_s2",
                         "dynamic_factor"]
-    # The issue's outputs: peak root stress and bearing forces (derived per sample).
+    # The issue's outputs: peak root stress (derived per sample) and the 12-DOF run's
+    # own dynamic bearing forces, per body and the gear's net axial force.
     for k in ("peak_root_stress_pinion_mpa", "peak_root_stress_gear_mpa",
-              "peak_bearing_force_n", "peak_axial_bearing_force_n"):
+              "peak_bearing_force_n", "peak_axial_bearing_force_n",
+              "peak_bearing_force_pinion_n", "peak_bearing_force_gear_n",
+              "peak_axial_bearing_force_gear_n", "peak_net_axial_bearing_force_gear_n"):
         assert k in keys, k
-    # Quasi-static bearing force = cos β · W_max in every sample (rounding only).
-    beta = math.radians(case.to_dict()["pair"]["helix_angle_deg"])
-    w, fb = keys.index("max_dynamic_mesh_force_n"), keys.index("peak_bearing_force_n")
+    # They are each sample's run values as they are (not the quasi-static cos β W_max).
+    fb = keys.index("peak_bearing_force_n")
+    runs = local.frame.set_index("deviations.sample")["peak_bearing_force_n"]
     for r in s["rows"]:
-        assert r["outputs"][fb] == pytest.approx(math.cos(beta) * r["outputs"][w], rel=1e-12)
+        assert r["outputs"][fb] == runs[r["sample"]]
+    assert any("from the run" in n for n in s["notes"])
+    assert not any("quasi-static" in n for n in s["notes"])
+    # Sanity band: the bearings carry the mesh force's line-of-action part cos β W plus
+    # the bodies' dynamics; a factor 2 either way would be a unit or sign error.
+    beta = math.radians(case.to_dict()["pair"]["helix_angle_deg"])
+    w = keys.index("max_dynamic_mesh_force_n")
+    for r in s["rows"]:
+        assert 0.5 < r["outputs"][fb] / (math.cos(beta) * r["outputs"][w]) < 2.0
     # Root stresses in MPa: paper 000's pair at its torque gives σ_F ≈ 45-85 MPa over
     # grades 6-8 (measured); the band 20-2000 MPa admits any load factors of ISO 6336
     # while a unit error (Pa, kPa, N/mm vs mm) would be off by 10^3 or 10^6.
