@@ -466,6 +466,11 @@ impl Pulse {
         }
     }
 
+    /// True for a force table (a whole-period one: overlapping pulses).
+    pub(crate) fn is_table(&self) -> bool {
+        self.kind == PulseKind::Table
+    }
+
     /// Start and end of the pulse as phase fractions (`None` without a pulse):
     /// the instants where F_s has a kink or a jump.
     pub(crate) fn window(&self) -> Option<(f64, f64)> {

@@ -244,10 +244,9 @@ pub(crate) fn pulse_with_window(
     inv_tm: f64,
     fr: f64,
 ) -> f64 {
-    let f = p.at(fr);
     match long.and_then(|l| l.pulse.as_ref()) {
-        Some(cp) if f != 0.0 => f * cp.at(0, t * inv_tm),
-        _ => f,
+        Some(cp) => cp.force(0, p, t * inv_tm, fr),
+        None => p.at(fr),
     }
 }
 

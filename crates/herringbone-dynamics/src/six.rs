@@ -298,7 +298,12 @@ impl OdeSystem for Model6 {
         2
     }
     fn next_time_event(&self, t: f64) -> f64 {
-        self.pulse.next_edge(t, self.half.mesh_period_s, 0.0)
+        let tm = self.half.mesh_period_s;
+        match self.long.as_deref().and_then(|l| l.pulse.as_ref()) {
+            // Each cycle's own pulse width (crate::cycle_pulse).
+            Some(cp) => cp.next_edge(0, t, tm, 0.0),
+            None => self.pulse.next_edge(t, tm, 0.0),
+        }
     }
 }
 
@@ -501,7 +506,12 @@ impl OdeSystem for ModelTorsional {
         2
     }
     fn next_time_event(&self, t: f64) -> f64 {
-        self.pulse.next_edge(t, self.half.mesh_period_s, 0.0)
+        let tm = self.half.mesh_period_s;
+        match self.long.as_deref().and_then(|l| l.pulse.as_ref()) {
+            // Each cycle's own pulse width (crate::cycle_pulse).
+            Some(cp) => cp.next_edge(0, t, tm, 0.0),
+            None => self.pulse.next_edge(t, tm, 0.0),
+        }
     }
 }
 

@@ -365,12 +365,13 @@ impl Model12 {
             if let Some(cp) = &l.pulse {
                 // Each tooth pair's own pulse (crate::cycle_pulse): the cycle of
                 // the pulse from the same phases as fr and fr2.
-                if fs1 != 0.0 {
-                    fs1 *= cp.at(0, t * self.inv_tm);
-                }
-                if fs2 != 0.0 {
-                    fs2 *= cp.at(1, t * self.inv_tm + self.params.stagger);
-                }
+                fs1 = cp.force(0, &self.pulse, t * self.inv_tm, fr);
+                fs2 = cp.force(
+                    1,
+                    &self.pulse_right,
+                    t * self.inv_tm + self.params.stagger,
+                    fr2,
+                );
             }
             return (k1, fs1, k2, fs2, [e1, de1, e2, de2]);
         }
@@ -565,6 +566,12 @@ impl OdeSystem for Model12 {
     /// samples makes them small and many.
     fn next_time_event(&self, t: f64) -> f64 {
         let tm = self.params.mesh_period_s;
+        if let Some(cp) = self.long.as_ref().and_then(|l| l.pulse.as_ref()) {
+            // Each cycle's own pulse width (crate::cycle_pulse).
+            return cp
+                .next_edge(0, t, tm, 0.0)
+                .min(cp.next_edge(1, t, tm, self.params.stagger));
+        }
         self.pulse
             .next_edge(t, tm, 0.0)
             .min(self.pulse_right.next_edge(t, tm, self.params.stagger))
@@ -686,6 +693,8 @@ mod tests {
             deflection: [vec![0.0; 3], vec![0.0; 3]],
             // The right pulse m (t/T_m + 0.5 ∈ [m, m + 1)) meshes in at cycle m − 1.
             offset: [0, -1],
+            peak: [0, 1].map(|h| scale[h].iter().map(|s| 6000.0 * s).collect()),
+            width: [vec![0.1; 3], vec![0.1; 3]],
         };
         let plain = Model12::new(p.clone()).unwrap().with_long(long.clone());
         let each = Model12::new(p).unwrap().with_long(long.with_pulse(cp));
@@ -696,14 +705,16 @@ mod tests {
                 let (a, b) = (plain.excitation(t), each.excitation(t));
                 let c = m.rem_euclid(3) as usize;
                 assert!(a.1 > 0.0 || w > 0.1);
-                assert_eq!(b.1, a.1 * scale[0][c], "left m {m} w {w}");
+                // (6000 s) sin vs (6000 sin) s: one rounding apart.
+                let near = |x: f64, y: f64| (x - y).abs() <= 4.0 * f64::EPSILON * y.abs();
+                assert!(near(b.1, a.1 * scale[0][c]), "left m {m} w {w}");
                 assert_eq!((b.0, b.2, b.4), (a.0, a.2, a.4));
                 // Right: own phase w of its pulse m, at t/T_m = m − 0.5 + w.
                 let t = (m as f64 - 0.5 + w) * tm;
                 let (a, b) = (plain.excitation(t), each.excitation(t));
                 let c = (m - 1).rem_euclid(3) as usize;
                 assert!(a.3 > 0.0 || w > 0.1);
-                assert_eq!(b.3, a.3 * scale[1][c], "right m {m} w {w}");
+                assert!(near(b.3, a.3 * scale[1][c]), "right m {m} w {w}");
             }
         }
     }

@@ -61,12 +61,15 @@ pub fn deviation_impact_assumption(
     Some(herringbone_core::Assumption::new(
         "deviations.mesh_in_impact",
         format!(
-            "per tooth pair: F_s(delta_in(c)) / F_s(delta_0) on {} interpolated deflections, the ideal cycle's q_s, q_r and pulse width",
+            "per tooth pair: the impact stage's peak F_s and width t_p at each cycle's delta_in(c), on {} interpolated deflections, with the ideal cycle's q_s, q_r; no impact for a pair entering late (delta_in(c) <= 0)",
             herringbone_dynamics::cycle_pulse::GRID
         ),
         "each cycle's incoming pair closes its own mesh-in gap (the window LTCA's mesh-in \
-         deflection); the compliances and the corner-contact time of the ideal cycle are \
-         kept, so the impulse follows the peak force",
+         deflection: the approach of the loaded pairs less its own gap); the compliances \
+         of the ideal cycle are kept; a pair standing in by more than that approach first \
+         touches inside the path of contact, on its involute, with no impact velocity, and \
+         its load take-up is in the window tables; every pulse starts at its cycle's \
+         mesh-in phase",
     ))
 }
 

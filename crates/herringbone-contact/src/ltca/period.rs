@@ -46,9 +46,13 @@
 //! Outputs per half and sample (cycle c, position k, index c n + k): loaded TE
 //! δ′, unloaded TE δ₀′ = min_j (least separation_j + Δe_j), mesh stiffness
 //! k′ = F/(δ′ − δ₀′) (the definition of [`super`]), and per cycle the mesh-in
-//! deflection of the entering pair: the ideal one plus the change of δ′ there,
-//! minus the entering pair's own Δe (a tooth standing out meets the mesh with
-//! more deflection to close).
+//! deflection of the entering pair (pair label 0) at the ideal mesh-in position:
+//! the ideal one plus the change of δ_r, the approach of the other pairs alone
+//! (what the unloaded entering pair has to close; with its own load in it, δ′
+//! would hide its share of its own stand-out), minus the entering pair's own Δe:
+//! δ_in = δ_in,ideal + (δ_r − δ_r,ideal) − Δe_0. A flank standing out by a
+//! (Δe_0 = −a_n) meets the mesh with a_n more to close; see
+//! herringbone-dynamics' cycle_pulse for the derivation and the test.
 
 use super::cycle::{mesh_cycle_with, MeshCycle};
 use super::half::{CycleWorkspace, PairSpring};
@@ -73,6 +77,9 @@ pub struct PeriodModel {
     ideal_te: [Vec<f64>; 2],
     mesh_in_position: [usize; 2],
     mesh_in_te: [f64; 2],
+    /// The approach of the pairs other than the entering one at the mesh-in
+    /// position, without deviations (the reference of δ_in's change).
+    mesh_in_others: [f64; 2],
     cos_bb: f64,
     cos_at: f64,
     teeth: [usize; 2],
@@ -162,6 +169,19 @@ impl PeriodModel {
         let [(sl, kl), (sr, kr)] = ws.half_springs;
         let mesh_in_position =
             [0, 1].map(|h| ((cycle.mesh_in[h].phase * n as f64).round() as usize).min(n - 1));
+        let load = cycle.normal_load_per_half;
+        let mesh_in_others = [0, 1].map(|h| {
+            let (springs, start) = if h == 0 { (&sl, &kl) } else { (&sr, &kr) };
+            let k = mesh_in_position[h];
+            let mut buf: Vec<(f64, f64, i32)> = springs[start[k]..start[k + 1]]
+                .iter()
+                .map(|sp| (sp.gap, sp.stiffness, sp.pair))
+                .collect();
+            // In the order `evaluate` sees them (sorted by its own approach first), so
+            // that zero deviations give the same sums to the last bit.
+            let _ = approach(&mut buf, load);
+            others_approach(&mut buf, load).unwrap_or(cycle.halves[h].loaded_te[k])
+        });
         PeriodModel {
             positions: n,
             normal_load: cycle.normal_load_per_half,
@@ -173,6 +193,7 @@ impl PeriodModel {
             ],
             mesh_in_position,
             mesh_in_te: [cycle.mesh_in[0].loaded_te, cycle.mesh_in[1].loaded_te],
+            mesh_in_others,
             cos_bb: pair.base_helix_angle.cos(),
             cos_at: pair.pinion.transverse_pressure_angle.cos(),
             teeth: [pair.pinion.teeth as usize, pair.gear.teeth as usize],
@@ -302,14 +323,37 @@ impl PeriodModel {
                     o.tangent_stiffness[idx] = kt;
                     o.active_pairs[idx] = active;
                     if k == self.mesh_in_position[h] {
-                        o.mesh_in_deflection[c] =
-                            self.mesh_in_te[h] + (delta - self.ideal_te[h][k]) - entering;
+                        // The approach the loaded pairs have taken before the entering
+                        // one touches: without it (its own load would pull δ′ towards
+                        // its gap and hide part of its stand-out).
+                        let others = match others_approach(&mut buf, load) {
+                            Some(d) => d - self.mesh_in_others[h],
+                            None => delta - self.ideal_te[h][k],
+                        };
+                        o.mesh_in_deflection[c] = self.mesh_in_te[h] + others - entering;
                     }
                 }
             }
         }
         Ok(())
     }
+}
+
+/// [`approach`] of the springs other than the entering pair (label 0), whose
+/// order it keeps apart from moving that pair to the end; `None` if no other
+/// spring has stiffness.
+fn others_approach(springs: &mut [(f64, f64, i32)], load: f64) -> Option<f64> {
+    let mut m = springs.len();
+    let mut i = 0;
+    while i < m {
+        if springs[i].2 == 0 {
+            springs[i..m].rotate_left(1);
+            m -= 1;
+        } else {
+            i += 1;
+        }
+    }
+    approach(&mut springs[..m], load).map(|(d, _, _)| d)
 }
 
 /// The approach δ with Σ k_j max(0, δ − g_j) = F for springs (g_j, k_j, label):
