@@ -213,6 +213,10 @@ fn label(key: &str) -> String {
 }
 
 /// Estimate vs K: mean and each percentile with its interval, one panel per output.
+/// The seven series fill every corner of a panel (the intervals are widest at small
+/// K, the percentiles spread over the range at every K), so a legend in a panel
+/// covers data wherever it goes: the panels carry none and one more panel, without
+/// data, holds the legend of the styles they share.
 pub fn convergence_svg(s: &ToleranceSummary) -> Result<String> {
     let mut g = Grid::new(
         &format!(
@@ -221,11 +225,13 @@ pub fn convergence_svg(s: &ToleranceSummary) -> Result<String> {
         ),
         2,
     );
+    let mut names = vec!["mean".to_string()];
     for out in &s.outputs {
         let mut p = LinePlot::new(&label(&out.key), "samples K", &label(&out.key));
         let k: Vec<f64> = out.convergence.iter().map(|c| c.k as f64).collect();
         let mean: Vec<f64> = out.convergence.iter().map(|c| c.mean).collect();
-        p.line("mean", &k, &mean);
+        // Unnamed: no legend in the panel (the styles follow the series' order).
+        p.line("", &k, &mean);
         for (j, q) in out.quantiles.iter().enumerate() {
             let pick = |f: fn(&Quantile) -> f64| -> Vec<f64> {
                 out.convergence
@@ -234,17 +240,28 @@ pub fn convergence_svg(s: &ToleranceSummary) -> Result<String> {
                     .collect()
             };
             let name = format!("P{}", fmt(q.p * 100.0));
-            p.line(&name, &k, &pick(|q| q.estimate));
+            p.line("", &k, &pick(|q| q.estimate));
             // The interval as one closed outline (lower bound out, upper bound back),
-            // so each interval is one labelled series in one style.
+            // so each interval is one series in one style.
             let (lo, hi) = (pick(|q| q.ci_low), pick(|q| q.ci_high));
             let kx: Vec<f64> = k.iter().chain(k.iter().rev()).copied().collect();
             let band: Vec<f64> = lo.iter().chain(hi.iter().rev()).copied().collect();
-            p.line(&format!("{name}: 95 % CI (outline)"), &kx, &band);
+            p.line("", &kx, &band);
+            let ci = format!("{name}: 95 % CI (outline)");
+            if !names.contains(&name) {
+                names.push(name);
+                names.push(ci);
+            }
         }
-        p.legend_at(Legend::UpperRight);
         g.panel(p);
     }
+    // The legend panel: the same series order (so the same styles), no data.
+    let mut key = LinePlot::new("line styles of every panel", "", "");
+    for n in &names {
+        key.line(n, &[], &[]);
+    }
+    key.legend_at(Legend::UpperLeft);
+    g.panel(key);
     g.to_svg()
 }
 
