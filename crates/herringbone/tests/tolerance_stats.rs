@@ -204,4 +204,8 @@ fn summarize_finds_the_driving_deviation() {
     assert!(herringbone::tolerance::report::json(&s).is_ok());
     let svg = herringbone::tolerance::report::convergence_svg(&s).unwrap_or_default();
     assert!(svg.contains("<svg"));
+    // One shared legend in its own data-free panel: a legend inside a panel covers
+    // data wherever it goes (report::tolerance::convergence_svg).
+    assert_eq!(svg.matches("P95: 95 % CI (outline)").count(), 1);
+    assert!(svg.contains("line styles of every panel"));
 }
