@@ -217,6 +217,85 @@ fn startup_spectra_mark_every_mesh_order_of_their_band() {
     }
 }
 
+/// The shaft mode shapes hold a line in every corner (all start and end near 0,
+/// the rigid mode runs along the top): the legend stands in a column right of
+/// the plot area, right of every vertex of every mode shape.
+#[test]
+fn shaft_mode_legend_stands_right_of_every_mode_shape() {
+    let (_, dir) = outputs()
+        .iter()
+        .find(|(n, _)| n.contains("paper001_shafts"))
+        .unwrap();
+    for shaft in ["active", "driven"] {
+        let svg = std::fs::read_to_string(dir.join(format!("shaft_{shaft}_modes.svg"))).unwrap();
+        let rect = svg
+            .lines()
+            .find(|l| l.contains("fill-opacity=\"0.88\""))
+            .expect("a legend box");
+        let x: f64 = rect
+            .split(" x=\"")
+            .nth(1)
+            .unwrap()
+            .split('"')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap();
+        let mut vertices = 0;
+        for l in svg
+            .lines()
+            .filter(|l| l.starts_with("<polyline fill=\"none\" stroke=\""))
+        {
+            let pts = l
+                .split(" points=\"")
+                .nth(1)
+                .unwrap()
+                .split('"')
+                .next()
+                .unwrap();
+            let xs: Vec<f64> = pts
+                .split_whitespace()
+                .map(|p| p.split(',').next().unwrap().parse().unwrap())
+                .collect();
+            // The legend's own samples start 5 px inside its box.
+            if xs.iter().all(|v| *v > x) {
+                continue;
+            }
+            vertices += xs.len();
+            assert!(
+                xs.iter().all(|v| *v < x),
+                "{shaft}: a mode shape under the legend at x = {x}"
+            );
+        }
+        assert!(
+            vertices >= 8 * 2,
+            "{shaft}: {vertices} vertices of mode shapes"
+        );
+    }
+}
+
+/// Paper 002's halves are alike: their tangential and radial forces (and the
+/// normal force) coincide, so each is drawn once and named with the largest
+/// difference; the axial forces are mirror images and keep a line each.
+#[test]
+fn identical_halves_are_drawn_once_with_their_largest_difference() {
+    let (_, dir) = outputs()
+        .iter()
+        .find(|(n, _)| n.contains("paper002_startup"))
+        .unwrap();
+    let svg = std::fs::read_to_string(dir.join("mesh_force_components.svg")).unwrap();
+    assert_eq!(
+        svg.matches(">left = right half (max difference ").count(),
+        2,
+        "tangential and radial"
+    );
+    assert_eq!(svg.matches(">left half</text>").count(), 1, "axial only");
+    assert_eq!(svg.matches(">right half</text>").count(), 1, "axial only");
+    let normal = std::fs::read_to_string(dir.join("mesh_force.svg")).unwrap();
+    assert!(normal.contains(">left = right half (max difference "));
+    assert!(!normal.contains(">right half</text>"));
+}
+
 #[test]
 fn report_command_rebuilds_the_same_page_and_refuses_a_non_run_dir() {
     for (name, dir) in outputs() {

@@ -35,6 +35,9 @@ pub enum Legend {
     LowerLeft,
     /// Middle of the right edge.
     MiddleRight,
+    /// In a column right of the plot area, off every data point. A plot whose
+    /// corners all hold data puts its legend there by itself.
+    Outside,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -191,7 +194,8 @@ impl LinePlot {
         self
     }
 
-    fn ranges(&self) -> ((f64, f64), (f64, f64)) {
+    /// `legend_w`: pixels taken from the width by a legend column.
+    fn ranges(&self, legend_w: f64) -> ((f64, f64), (f64, f64)) {
         let (mut x0, mut x1, mut y0, mut y1) = (
             f64::INFINITY,
             f64::NEG_INFINITY,
@@ -224,7 +228,10 @@ impl LinePlot {
         let mut yr = padded(y0, y1, 0.05);
         if self.equal_aspect {
             // Plot area is about (w − 110) × (h − 110) pixels; widen the tighter range.
-            let (pw, ph) = (self.width as f64 - 110.0, self.height as f64 - 110.0);
+            let (pw, ph) = (
+                self.width as f64 - 110.0 - legend_w,
+                self.height as f64 - 110.0,
+            );
             let (dx, dy) = (xr.1 - xr.0, yr.1 - yr.0);
             let scale = (dx / pw).max(dy / ph);
             let (cx, cy) = (0.5 * (xr.0 + xr.1), 0.5 * (yr.0 + yr.1));
@@ -234,32 +241,91 @@ impl LinePlot {
         (xr, yr)
     }
 
-    /// The plot as an SVG document.
+    /// The plot as an SVG document; the legend goes outside the plot area when
+    /// every corner holds data (or when asked to, [`Legend::Outside`]).
     pub fn to_svg(&self) -> Result<String> {
+        let outside = self.legend == Legend::Outside;
+        let (svg, covers) = self.render((self.width, self.height), outside)?;
+        if covers && self.legend_column_fits(self.width) {
+            return Ok(self.render((self.width, self.height), true)?.0);
+        }
+        Ok(svg)
+    }
+
+    /// The plot drawn alone on `size` pixels, and whether its legend (inside, in
+    /// its best corner) covers data.
+    fn render(&self, size: (u32, u32), outside: bool) -> Result<(String, bool)> {
         ensure_font();
         let mut buf = String::new();
         let mut extra = String::new();
+        let covers;
         {
-            let root =
-                SVGBackend::with_string(&mut buf, (self.width, self.height)).into_drawing_area();
+            let root = SVGBackend::with_string(&mut buf, size).into_drawing_area();
             root.fill(&WHITE).map_err(plot_err)?;
-            self.draw_on(&root, &mut extra)?;
+            covers = self.draw_on(&root, &mut extra, outside)?;
             root.present().map_err(plot_err)?;
         }
-        Ok(crate::plot_draw::splice(buf, &extra))
+        Ok((crate::plot_draw::splice(buf, &extra), covers))
+    }
+
+    /// Whether this plot, drawn on `size` pixels, needs its legend outside.
+    fn legend_goes_outside(&self, size: (u32, u32)) -> Result<bool> {
+        Ok(self.legend == Legend::Outside
+            || (self.legend_column_fits(size.0) && self.render(size, false)?.1))
+    }
+
+    /// Width (px) of the legend column (box and gaps).
+    fn legend_column_w(&self) -> f64 {
+        crate::plot_draw::legend_size(&self.named()).0 + 16.0
+    }
+
+    /// The plot area beside a legend column must keep 450 px: plotters puts about
+    /// ten x tick labels of up to ~40 px each (in a 450-px panel of small
+    /// multiples a column crowded them into each other), so a narrower plot keeps
+    /// its legend inside. 110 px: the y label area and margins.
+    fn legend_column_fits(&self, width: u32) -> bool {
+        width as f64 - 110.0 - self.legend_column_w() >= 450.0
+    }
+
+    /// Legend entries: style, name, drawn as dots.
+    fn named(&self) -> Vec<(crate::plot_draw::Style, &str, bool)> {
+        self.series
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| !s.name.is_empty())
+            .map(|(i, s)| {
+                (
+                    crate::plot_draw::style_of(i + self.style_offset, i),
+                    s.name.as_str(),
+                    s.kind == Kind::Points,
+                )
+            })
+            .collect()
     }
 
     /// Draw the plot on `area`; the series, markers and legend go into `extra` as
     /// SVG elements in the backend's pixel coordinates (plotters draws the frame,
-    /// ticks and captions).
+    /// ticks and captions). With `outside` the plot area gives up a column on the
+    /// right for the legend. Returns whether an inside legend covers data.
     fn draw_on<DB: DrawingBackend>(
         &self,
         area: &DrawingArea<DB, plotters::coord::Shift>,
         extra: &mut String,
-    ) -> Result<()> {
+        outside: bool,
+    ) -> Result<bool> {
         use crate::plot_draw as d;
-        let ((x0, x1), (y0, y1)) = self.ranges();
+        let named = self.named();
         let (w, h) = area.dim_in_pixel();
+        // The column: the box, a gap of 12 px to the plot area and 4 px to the edge.
+        let legend_w = if outside && !named.is_empty() {
+            self.legend_column_w().min(0.5 * w as f64).round()
+        } else {
+            0.0
+        };
+        let (area, _) = area.split_horizontally(w - legend_w as u32);
+        let area = &area;
+        let w = w - legend_w as u32;
+        let ((x0, x1), (y0, y1)) = self.ranges(legend_w);
         // Plot area height: the area less caption (~30), margins and x labels.
         let plot_h = (h as f64 - 30.0 - 24.0 - 44.0).max(50.0);
         let rows = d::marker_rows(&self.markers, x0, x1, w as f64 - 110.0);
@@ -284,7 +350,7 @@ impl LinePlot {
             .x_label_area_size(44)
             .y_label_area_size(78);
         let tick_style = ("sans-serif", 13);
-        if self.log_y {
+        let covers = if self.log_y {
             let decades = (y1 / y0).log10().max(1e-9);
             let px_per_decade = plot_h / decades;
             let chart = builder
@@ -306,7 +372,8 @@ impl LinePlot {
                 (x0, x1),
                 (y0, y1),
                 &rows,
-            );
+                outside,
+            )
         } else {
             let mut chart = builder
                 .build_cartesian_2d(x0..x1, y0..y1)
@@ -326,12 +393,14 @@ impl LinePlot {
                 (x0, x1),
                 (y0, y1),
                 &rows,
-            );
-        }
-        Ok(())
+                outside,
+            )
+        };
+        Ok(covers)
     }
 
-    /// Series, markers and legend as SVG elements, through `to_px`.
+    /// Series, markers and legend as SVG elements, through `to_px`; whether the
+    /// legend (inside) covers data.
     fn emit(
         &self,
         extra: &mut String,
@@ -339,7 +408,8 @@ impl LinePlot {
         (x0, x1): (f64, f64),
         (y0, y1): (f64, f64),
         rows: &[usize],
-    ) {
+        outside: bool,
+    ) -> bool {
         use crate::plot_draw as d;
         let (left, top) = to_px((x0, y1));
         let (right, bottom) = to_px((x1, y0));
@@ -382,33 +452,27 @@ impl LinePlot {
                 );
             }
         }
-        let named: Vec<(d::Style, &str, bool)> = self
-            .series
-            .iter()
-            .enumerate()
-            .filter(|(_, s)| !s.name.is_empty())
-            .map(|(i, s)| {
-                (
-                    d::style_of(i + self.style_offset, i),
-                    s.name.as_str(),
-                    s.kind == Kind::Points,
-                )
-            })
-            .collect();
-        if !named.is_empty() {
-            let band = if rows.is_empty() {
-                0.0
-            } else {
-                (rows.iter().max().copied().unwrap_or(0) + 1) as f64 * d::ROW_H + 6.0
-            };
-            d::legend(
-                extra,
-                &named,
-                (left as f64, top as f64 + band, right as f64, bottom as f64),
-                self.legend,
-                &occupied,
-            );
+        let named = self.named();
+        if named.is_empty() {
+            return false;
         }
+        if outside {
+            d::legend_box(extra, &named, (right as f64 + 12.0, top as f64));
+            return false;
+        }
+        let band = if rows.is_empty() {
+            0.0
+        } else {
+            (rows.iter().max().copied().unwrap_or(0) + 1) as f64 * d::ROW_H + 6.0
+        };
+        let (at, covered) = d::legend_place(
+            d::legend_size(&named),
+            (left as f64, top as f64 + band, right as f64, bottom as f64),
+            self.legend,
+            &occupied,
+        );
+        d::legend_box(extra, &named, at);
+        covered > 0
     }
 
     /// Write the SVG atomically to `path`.
@@ -465,7 +529,8 @@ impl Grid {
                 .map_err(plot_err)?;
             let areas = root.split_evenly((rows, cols));
             for (p, a) in self.panels.iter().zip(areas.iter()) {
-                p.draw_on(a, &mut extra)?;
+                let outside = p.legend_goes_outside(a.dim_in_pixel())?;
+                p.draw_on(a, &mut extra, outside)?;
             }
             root.present().map_err(plot_err)?;
         }
@@ -639,141 +704,5 @@ impl Heatmap {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_few_published_points_are_large_dots_with_a_dot_in_the_legend() {
-        let x: Vec<f64> = (0..50).map(|i| 2.7 + i as f64 * 0.01).collect();
-        let y: Vec<f64> = x.iter().map(|t| 12.0 - t).collect();
-        let mut p = LinePlot::new("impact force", "ε (-)", "F (kN)");
-        p.line("ours", &x, &y)
-            .points("paper", &[2.72, 2.91, 3.3], &[9.2, 8.6, 6.5]);
-        let svg = p.to_svg().unwrap();
-        // Three data dots and the legend's dot, each r = 4 (r = 2 was 4 px across).
-        assert_eq!(svg.matches("r=\"4\"").count(), 4, "{svg}");
-        assert!(!svg.contains("r=\"2\""), "{svg}");
-    }
-
-    #[test]
-    fn the_legend_keeps_off_a_line_that_crosses_a_corner_between_its_vertices() {
-        // One segment from the lower left to the upper right corner: no vertex
-        // lies inside the upper-right legend box, but the line runs through it.
-        let mut p = LinePlot::new("diagonal", "x (-)", "y (-)");
-        p.line("diagonal", &[0.0, 1.0], &[0.0, 1.0]);
-        let svg = p.to_svg().unwrap();
-        let rect = svg
-            .lines()
-            .find(|l| l.contains("fill-opacity=\"0.88\""))
-            .expect("a legend box");
-        let attr = |name: &str| -> f64 {
-            let v = rect.split(&format!(" {name}=\"")).nth(1).unwrap();
-            v.split('"').next().unwrap().parse().unwrap()
-        };
-        let (x, y) = (attr("x"), attr("y"));
-        // Upper left or lower right: off the diagonal.
-        let upper_right = x > 450.0 && y < 280.0;
-        let lower_left = x < 450.0 && y > 280.0;
-        assert!(
-            !upper_right && !lower_left,
-            "legend at ({x}, {y}) on the line"
-        );
-    }
-
-    #[test]
-    fn line_plot_renders_series_markers_and_text() {
-        let x: Vec<f64> = (0..100).map(|i| i as f64 * 0.01).collect();
-        let y: Vec<f64> = x.iter().map(|t| (6.0 * t).sin()).collect();
-        let mut p = LinePlot::new("sine", "time (s)", "value (-)");
-        p.line("sin 6t", &x, &y).marker_x(0.5, "f_m");
-        let svg = p.to_svg().unwrap();
-        assert!(svg.starts_with("<svg"), "{}", &svg[..50.min(svg.len())]);
-        assert!(svg.contains("sin 6t") && svg.contains("time (s)") && svg.contains("f_m"));
-        assert!(svg.contains("<polyline"));
-    }
-
-    #[test]
-    fn log_and_degenerate_inputs_do_not_fail() {
-        let mut p = LinePlot::new("log", "f (Hz)", "amp");
-        p.log_y()
-            .line("a", &[1.0, 2.0, 3.0], &[0.0, 1e-3, f64::NAN]);
-        assert!(p.to_svg().is_ok());
-        let mut q = LinePlot::new("const", "x", "y");
-        q.points("", &[1.0, 1.0], &[2.0, 2.0]).equal_aspect();
-        assert!(q.to_svg().is_ok());
-        let empty = LinePlot::new("empty", "x", "y");
-        assert!(empty.to_svg().is_ok());
-    }
-
-    /// Every plot type with crowded labels: marker labels 1–8 f_m at 48 Hz, a
-    /// legend, ticks of 2.5e9, a log axis, small multiples and a heatmap — no two
-    /// text boxes may overlap (the issue's "1 f_m = 48.0 Hz2 f_m = 96.0 Hz").
-    #[test]
-    fn no_text_overlaps_in_any_plot_type() {
-        let f: Vec<f64> = (0..500).map(|i| i as f64).collect();
-        let a: Vec<f64> = f.iter().map(|x| 1.0 + (x / 7.0).sin().abs()).collect();
-        let mut p = LinePlot::new("spectrum", "frequency (Hz)", "amplitude (N)");
-        p.line("amplitude", &f, &a).line("second", &f, &a);
-        for h in 1..=8 {
-            p.marker_x(
-                48.0 * h as f64,
-                &format!("{h} f_m = {:.1} Hz", 48.0 * h as f64),
-            );
-        }
-        let k: Vec<f64> = f.iter().map(|x| 2.51e9 + 1e7 * (x / 30.0).sin()).collect();
-        let mut q = LinePlot::new("stiffness", "phase", "k (N/m)");
-        q.line("left half", &f, &k).line("right half", &f, &k);
-        q.marker_x(100.0, "end of stage 1")
-            .marker_x(104.0, "end of stage 2");
-        let mut l = p.clone();
-        l.log_y();
-        let mut g = Grid::new("small multiples", 2);
-        g.panel(p.clone()).panel(q.clone()).panel(l.clone());
-        let h = Heatmap::new(
-            "map",
-            "x (mm)",
-            "y (mm)",
-            2,
-            2,
-            (0.0, 1.0),
-            (0.0, 2e-5),
-            vec![0.0, 1.0, 2.0, 3.0],
-        )
-        .value_label("pressure (MPa)");
-        for (name, svg) in [
-            ("line", p.to_svg().unwrap()),
-            ("scaled", q.to_svg().unwrap()),
-            ("log", l.to_svg().unwrap()),
-            ("grid", g.to_svg().unwrap()),
-            ("heatmap", h.to_svg().unwrap()),
-        ] {
-            let o = crate::textbox::overlaps(&svg);
-            assert!(o.is_empty(), "{name}: {o:?}");
-            assert!(!svg.contains("2510000000"), "{name}: unscaled ticks");
-        }
-        // The ticks carry the power of ten in the axis label.
-        assert!(q.to_svg().unwrap().contains("k (10⁹ N/m)"));
-    }
-
-    #[test]
-    fn heatmap_checks_shape_and_renders() {
-        let h = Heatmap::new(
-            "p",
-            "x",
-            "y",
-            3,
-            2,
-            (0.0, 3.0),
-            (0.0, 1.0),
-            vec![0.0, 1.0, 2.0, 3.0, 4.0, 5.0],
-        );
-        assert!(h
-            .clone()
-            .value_label("MPa")
-            .to_svg()
-            .unwrap()
-            .contains("<rect"));
-        let bad = Heatmap::new("p", "x", "y", 3, 3, (0.0, 3.0), (0.0, 1.0), vec![0.0; 4]);
-        assert!(bad.to_svg().is_err());
-    }
-}
+#[path = "plot_tests.rs"]
+mod tests;

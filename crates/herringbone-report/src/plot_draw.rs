@@ -1,7 +1,8 @@
 //! What [`crate::plot::LinePlot`] draws itself, as SVG elements in pixel
 //! coordinates, after plotters has drawn the frame: series in distinct colour and
 //! dash styles (so identical curves stay visible), marker labels placed in rows
-//! so none overlaps another, a legend put where it covers the fewest data points,
+//! so none overlaps another, a legend put in a corner free of data (or, when
+//! every corner holds data, in a column right of the plot area),
 //! and tick labels scaled by a power of ten named in the axis label (never
 //! "2510000000.0").
 
@@ -237,31 +238,34 @@ pub fn log_tick(v: f64, px_per_decade: f64) -> String {
     }
 }
 
-/// The legend box, in the corner (of `area` = left, top, right, bottom) with the
-/// fewest of the `occupied` data pixels under it, the requested corner first.
-/// The legend box; an entry whose series is drawn as dots (`true`) shows a dot,
-/// not a line.
-pub fn legend(
-    out: &mut String,
-    entries: &[(Style, &str, bool)],
-    area: (f64, f64, f64, f64),
-    wanted: Legend,
-    occupied: &[(f64, f64)],
-) {
-    let (l, t, r, b) = area;
-    let pad = 5.0;
-    let sample = 26.0;
+/// Width and height (px) of the legend box of `entries`.
+pub fn legend_size(entries: &[(Style, &str, bool)]) -> (f64, f64) {
     let tw = entries
         .iter()
         .map(|(_, s, _)| crate::textbox::text_width(s, SMALL))
         .fold(0.0, f64::max);
-    let (w, h) = (
-        pad * 3.0 + sample + tw,
-        pad * 2.0 + entries.len() as f64 * (ROW_H + 1.0),
-    );
+    (
+        LEGEND_PAD * 3.0 + LEGEND_SAMPLE + tw,
+        LEGEND_PAD * 2.0 + entries.len() as f64 * (ROW_H + 1.0),
+    )
+}
+
+const LEGEND_PAD: f64 = 5.0;
+const LEGEND_SAMPLE: f64 = 26.0;
+
+/// Top-left corner of the legend box of size `(w, h)` in the corner of `area`
+/// (left, top, right, bottom) with the fewest of the `occupied` data pixels under
+/// it, the requested corner first; and how many it covers there (0: a free corner).
+pub fn legend_place(
+    (w, h): (f64, f64),
+    area: (f64, f64, f64, f64),
+    wanted: Legend,
+    occupied: &[(f64, f64)],
+) -> ((f64, f64), usize) {
+    let (l, t, r, b) = area;
     let corner = |c: Legend| -> (f64, f64) {
         match c {
-            Legend::UpperRight => (r - w - 8.0, t + 8.0),
+            Legend::UpperRight | Legend::Outside => (r - w - 8.0, t + 8.0),
             Legend::UpperLeft => (l + 8.0, t + 8.0),
             Legend::LowerRight => (r - w - 8.0, b - h - 8.0),
             Legend::LowerLeft => (l + 8.0, b - h - 8.0),
@@ -289,7 +293,14 @@ pub fn legend(
             (best, least) = (p, n);
         }
     }
-    let (x, y) = best;
+    (best, least)
+}
+
+/// The legend box with its top-left corner at `(x, y)`; an entry whose series is
+/// drawn as dots (`true`) shows a dot, not a line.
+pub fn legend_box(out: &mut String, entries: &[(Style, &str, bool)], (x, y): (f64, f64)) {
+    let (w, h) = legend_size(entries);
+    let (pad, sample) = (LEGEND_PAD, LEGEND_SAMPLE);
     out.push_str(&format!(
         "<rect x=\"{x}\" y=\"{y}\" width=\"{w}\" height=\"{h}\" fill=\"#FFFFFF\" fill-opacity=\"0.88\" stroke=\"#000000\" stroke-width=\"1\"/>\n"
     ));

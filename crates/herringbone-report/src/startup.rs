@@ -92,6 +92,40 @@ pub fn text(o: &StartupOutcome) -> String {
 }
 
 /// Write every file of the start-up into `dir` (atomically, each file).
+/// The two halves' forces as two lines, or, when they coincide to plotting
+/// precision, as one line named "left = right half (max difference X N)":
+/// two identical curves drawn over each other read as one anyway, and the name
+/// says why there is one. Coinciding: the largest difference is at most 10⁻³ of
+/// the halves' span, 0.3 px on a plot area of at most 300 px height.
+fn halves(p: &mut LinePlot, t: &[f64], h: &[Vec<f64>; 2]) {
+    let (l, r) = (&h[0], &h[1]);
+    let finite = |v: &&f64| v.is_finite();
+    let lo = l
+        .iter()
+        .chain(r)
+        .filter(finite)
+        .fold(f64::INFINITY, |a, v| a.min(*v));
+    let hi = l
+        .iter()
+        .chain(r)
+        .filter(finite)
+        .fold(f64::NEG_INFINITY, |a, v| a.max(*v));
+    let diff = l
+        .iter()
+        .zip(r)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    if diff.is_finite() && hi >= lo && diff <= 1e-3 * (hi - lo) {
+        let name = format!(
+            "left = right half (max difference {} N)",
+            crate::html::format::sig(diff, 2)
+        );
+        p.line(&name, t, l);
+    } else {
+        p.line("left half", t, l).line("right half", t, r);
+    }
+}
+
 pub fn write(dir: &Path, o: &StartupOutcome) -> Result<()> {
     let s = &o.series;
     let t = &s.time;
@@ -201,8 +235,7 @@ pub fn write(dir: &Path, o: &StartupOutcome) -> Result<()> {
     p.write_svg(&dir.join("pinion_axial_acceleration.svg"))?;
     let mut p = LinePlot::new("Mesh force (normal)", "time (s)", "force (N)");
     p.line("total", t, &s.total_normal);
-    p.line("left half", t, &s.normal[0]);
-    p.line("right half", t, &s.normal[1]);
+    halves(&mut p, t, &s.normal);
     stage_marks(&mut p);
     p.write_svg(&dir.join("mesh_force.svg"))?;
     // Small multiples: the halves' components coincide when the halves are alike.
@@ -212,9 +245,8 @@ pub fn write(dir: &Path, o: &StartupOutcome) -> Result<()> {
         ("radial", &s.total_radial, &s.radial),
     ] {
         let mut p = LinePlot::new(name, "time (s)", "force (N)");
-        p.line("total", t, total)
-            .line("left half", t, &halves[0])
-            .line("right half", t, &halves[1]);
+        p.line("total", t, total);
+        self::halves(&mut p, t, halves);
         g.panel(p);
     }
     let mut p = LinePlot::new("axial", "time (s)", "force (N)");
