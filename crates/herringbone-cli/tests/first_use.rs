@@ -273,3 +273,30 @@ fn progress_bars_count_on_a_terminal_and_are_silent_with_quiet_or_json() {
     let o = bin().args(base).output().unwrap();
     assert!(!stderr(&o).contains("mesh positions"), "{}", stderr(&o));
 }
+
+/// A tolerance study counts its samples (it runs as a sweep over
+/// `deviations.sample`, whose bar read `sweep … points`); a sweep still counts points.
+#[test]
+fn tolerance_progress_counts_samples_and_sweep_progress_counts_points() {
+    let case = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/paper000_marine_17x44.toml"
+    );
+    let Some(shown) = on_terminal(&["tolerance", case, "--grade", "6", "--samples", "3"]) else {
+        eprintln!("skipped: util-linux `script` (a pseudo-terminal) is not available");
+        return;
+    };
+    assert!(shown.contains("tolerance study"), "{shown}");
+    assert!(shown.contains("/3 samples"), "{shown}");
+    assert!(!shown.contains(" points,"), "{shown}");
+    let swept = on_terminal(&[
+        "sweep",
+        case,
+        "--set",
+        "run.keep_cycles=20,30",
+        "--set",
+        "run.discard_cycles=10",
+    ])
+    .expect("script ran once");
+    assert!(swept.contains("/2 points"), "{swept}");
+}

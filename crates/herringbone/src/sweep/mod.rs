@@ -404,7 +404,9 @@ pub fn run(inputs: &Inputs, spec: &SweepSpec) -> Result<SweepOutcome> {
         mine.iter()
             .map(|&j| (jobs[j].key.as_str(), jobs[j].text.as_str())),
     );
-    let bar = progress_bar(spec.progress_bar, mine.len());
+    // A tolerance study is a sweep over its deviation samples: it counts samples.
+    let samples = matches!(&spec.keys[..], [k] if k.key == crate::tolerance::SAMPLE_KEY);
+    let bar = progress_bar(spec.progress_bar, mine.len(), samples);
     let warnings = std::sync::Mutex::new(Vec::new());
     let run_jobs = |list: &[usize], wait: bool| -> Result<Vec<(usize, Option<SweepPoint>)>> {
         list.par_iter()
@@ -459,15 +461,18 @@ pub fn run(inputs: &Inputs, spec: &SweepSpec) -> Result<SweepOutcome> {
     Ok(outcome)
 }
 
-fn progress_bar(show: bool, n: usize) -> indicatif::ProgressBar {
+fn progress_bar(show: bool, n: usize, samples: bool) -> indicatif::ProgressBar {
     if !show {
         return indicatif::ProgressBar::hidden();
     }
     let b = indicatif::ProgressBar::new(n as u64);
     b.set_draw_target(indicatif::ProgressDrawTarget::stderr());
-    if let Ok(st) = indicatif::ProgressStyle::with_template(
-        "sweep {bar:40} {pos}/{len} points, {elapsed} elapsed, eta {eta}",
-    ) {
+    let template = if samples {
+        "tolerance study {bar:40} {pos}/{len} samples, {elapsed} elapsed, eta {eta}"
+    } else {
+        "sweep {bar:40} {pos}/{len} points, {elapsed} elapsed, eta {eta}"
+    };
+    if let Ok(st) = indicatif::ProgressStyle::with_template(template) {
         b.set_style(st);
     }
     b
