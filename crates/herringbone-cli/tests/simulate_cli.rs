@@ -30,6 +30,38 @@ fn builtin_example_runs_and_prints_interface_keys() {
     assert!(rms > 1.0 && rms < 1e4, "{rms}");
 }
 
+/// The 12-DOF text output prints the bearing forces the summary holds (the same
+/// numbers, to the 0.1 N the line prints), and the JSON's per-body peaks bound the
+/// whole: the largest line-of-action half-bearing is the larger of the two bodies'.
+#[test]
+fn text_output_prints_the_bearing_forces_of_the_summary() {
+    let v = json_of(["simulate", "--json"]);
+    let f = |k: &str| v[k].as_f64().unwrap_or_else(|| panic!("missing {k}"));
+    let (p, g) = (
+        f("peak_bearing_force_pinion_n"),
+        f("peak_bearing_force_gear_n"),
+    );
+    assert_eq!(f("peak_bearing_force_n"), p.max(g));
+    let out = common::run(["simulate"]);
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    let line = text
+        .lines()
+        .find(|l| l.contains("peak bearing force"))
+        .unwrap_or_else(|| panic!("no bearing-force line in:\n{text}"));
+    for (what, x) in [
+        ("pinion", p),
+        ("gear", g),
+        ("axial gear", f("peak_axial_bearing_force_gear_n")),
+        ("net on the gear", f("peak_net_axial_bearing_force_gear_n")),
+    ] {
+        assert!(
+            line.contains(&format!("{what} {x:.1} N")),
+            "{what} {x:.1} N not in {line}"
+        );
+    }
+}
+
 #[test]
 fn bench_case_via_lumped_reproduces_reference_and_writes_outputs() {
     let dir = tempfile::tempdir().unwrap();

@@ -11,7 +11,7 @@ use herringbone_dynamics::six::{Model6, SixOptions};
 use herringbone_dynamics::twelve::{Model12, Params12};
 
 mod common;
-use common::{bench_params, CASE};
+use common::{bench_params, undamped, CASE};
 
 fn settings(discard: u32, keep: u32) -> DynamicsSettings {
     let mut s = DynamicsSettings::from_case(CASE, "bench.toml").unwrap();
@@ -31,19 +31,7 @@ fn settings(discard: u32, keep: u32) -> DynamicsSettings {
 /// The bench parameters at rest: no damping, constant mesh stiffness, no impact.
 fn at_rest() -> Params12 {
     let mut p = bench_params();
-    for c in [
-        &mut p.c_py,
-        &mut p.c_pz12,
-        &mut p.c_pt,
-        &mut p.c_gy,
-        &mut p.c_gz,
-        &mut p.c_gz12,
-        &mut p.c_gt,
-        &mut p.c_m,
-        &mut p.c_pz,
-    ] {
-        *c = 0.0;
-    }
+    undamped(&mut p);
     let k0 = p.k_mean();
     p.k_table = vec![k0; 16];
     p.impact = MeshInPulse::None;

@@ -10,7 +10,7 @@ use herringbone_ode::rk::{dp54_sampled, Dp54, Dp54Options};
 use herringbone_ode::OdeSystem;
 
 mod common;
-use common::{bench_params, CASE};
+use common::{bench_params, undamped, CASE};
 
 fn rk4(discard: u32, keep: u32) -> RunSettings {
     RunSettings {
@@ -43,18 +43,7 @@ fn undamped_linear_12dof_conserves_energy() {
     // No damping, no backlash, constant stiffness, no torque or impact: linear and
     // conservative, E = ½ vᵀMv + ½ qᵀKq with K the linearised stiffness (exact here).
     let mut p = bench_params();
-    for c in [
-        &mut p.c_py,
-        &mut p.c_pz12,
-        &mut p.c_pt,
-        &mut p.c_gy,
-        &mut p.c_gz,
-        &mut p.c_gz12,
-        &mut p.c_gt,
-        &mut p.c_m,
-    ] {
-        *c = 0.0;
-    }
+    undamped(&mut p);
     p.half_backlash_m = 0.0;
     let k0 = p.k_mean();
     p.k_table = vec![k0; 16];

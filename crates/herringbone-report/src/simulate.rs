@@ -43,6 +43,16 @@ pub fn text(o: &SimulateOutcome) -> String {
         s.static_mesh_force_n,
         s.dynamic_factor
     ));
+    if let (Some(p), Some(g), Some(a), Some(n)) = (
+        s.peak_bearing_force_pinion_n,
+        s.peak_bearing_force_gear_n,
+        s.peak_axial_bearing_force_gear_n,
+        s.peak_net_axial_bearing_force_gear_n,
+    ) {
+        t.push_str(&format!(
+            "  peak bearing force (k_b x + c_b ẋ, one half's bearing): line of action pinion {p:.1} N, gear {g:.1} N; axial gear {a:.1} N (net on the gear {n:.1} N)\n"
+        ));
+    }
     t.push_str(&format!(
         "  contact loss {:.2} % of the time, back-side contact {:.2} %, DTE peak-to-peak {:.3} µm\n",
         100.0 * s.contact_loss_fraction,

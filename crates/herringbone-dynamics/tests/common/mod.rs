@@ -14,3 +14,21 @@ pub fn bench_params() -> Params12 {
     let c = DynamicsSettings::from_case(CASE, "bench.toml").unwrap();
     c.params12(None, &Default::default()).unwrap()
 }
+
+/// Every damper of the 12-DOF model set to zero (bearings, couplings, mesh and the
+/// pinion's axial bearing), for the conservative closed forms.
+pub fn undamped(p: &mut Params12) {
+    for c in [
+        &mut p.c_py,
+        &mut p.c_pz12,
+        &mut p.c_pt,
+        &mut p.c_gy,
+        &mut p.c_gz,
+        &mut p.c_gz12,
+        &mut p.c_gt,
+        &mut p.c_m,
+        &mut p.c_pz,
+    ] {
+        *c = 0.0;
+    }
+}
