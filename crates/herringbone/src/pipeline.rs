@@ -103,9 +103,13 @@ pub fn simulate_inputs_with(
     // the same as on this thread.
     let watch = Arc::new(RunProgress::default());
     let me = std::thread::current();
+    // Set by the worker before it wakes this thread: `is_finished` turns true only
+    // once the worker has exited, a little after the wake-up, and a loop on it would
+    // sleep one more poll interval (100 ms a point, most of a small sweep's wall time).
+    let finished = std::sync::atomic::AtomicBool::new(false);
     std::thread::scope(|sc| {
         let w = Arc::clone(&watch);
-        let (up, me) = (&up, &me);
+        let (up, me, fin) = (&up, &me, &finished);
         let worker = std::thread::Builder::new()
             .name("lumped simulation".into())
             .stack_size(8 << 20)
@@ -113,11 +117,12 @@ pub fn simulate_inputs_with(
                 let r = herringbone_dynamics::progress::with(w, || {
                     herringbone_dynamics::simulate(pair, up, &inputs.dynamics)
                 });
+                fin.store(true, Ordering::Release);
                 me.unpark();
                 r
             })
             .map_err(|e| herringbone_core::Error::io("<thread>", e))?;
-        while !worker.is_finished() {
+        while !finished.load(Ordering::Acquire) && !worker.is_finished() {
             let (done, total) = (
                 watch.done.load(Ordering::Relaxed),
                 watch.total.load(Ordering::Relaxed),
