@@ -1,5 +1,6 @@
 //! Developer tool: run a case and print the summary on one line (for studies).
 //! `cargo run -p herringbone-multibody --example summary -- CASE...`
+//! A `[deviations]` section (grade or measured files) goes into the contact.
 /// The validated pair and `[multibody]` settings of a case file's text.
 fn inputs(
     text: &str,
@@ -7,6 +8,7 @@ fn inputs(
 ) -> herringbone_core::Result<(
     herringbone_geometry::GearPair,
     herringbone_multibody::config::MultibodyConfig,
+    Option<herringbone_geometry::deviation::PairDeviations>,
 )> {
     let doc = herringbone_core::Doc::parse(text, file)?;
     let pair = herringbone_geometry::case::from_doc(&doc)?;
@@ -16,14 +18,17 @@ fn inputs(
         pair.operating.load_torque,
         2.0 * pair.face_width + pair.groove_width,
     )?;
-    Ok((pair, cfg))
+    let dev = herringbone_geometry::deviation::case::resolve_doc(&doc, Some(&pair))?
+        .map(|d| d.deviations);
+    Ok((pair, cfg, dev))
 }
 
 fn main() {
     for path in std::env::args().skip(1) {
         let text = std::fs::read_to_string(&path).unwrap();
-        let run = inputs(&text, &path)
-            .and_then(|(pair, cfg)| herringbone_multibody::simulate(&pair, &cfg, |_, _| {}));
+        let run = inputs(&text, &path).and_then(|(pair, cfg, dev)| {
+            herringbone_multibody::simulate_with(&pair, &cfg, dev.as_ref(), |_, _| {})
+        });
         match run {
             Ok(sim) => {
                 let s = &sim.summary;

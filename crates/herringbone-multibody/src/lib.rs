@@ -31,6 +31,7 @@
 
 pub mod adams;
 pub mod config;
+pub mod flank;
 pub mod mesh;
 pub mod model;
 pub mod outcome;
@@ -45,6 +46,7 @@ pub use outcome::{
 
 use config::{Drive, MultibodyConfig};
 use herringbone_core::Result;
+use herringbone_geometry::deviation::PairDeviations;
 use herringbone_geometry::GearPair;
 use herringbone_ode::bdf::{Bdf, BdfOptions};
 use herringbone_ode::StepControl;
@@ -80,8 +82,18 @@ pub struct Setup {
     pub transverse_backlash: f64,
 }
 
-/// Build the model of `pair` with the `[multibody]` settings `cfg`.
+/// Build the model of `pair` with the `[multibody]` settings `cfg` (ideal teeth).
 pub fn setup(pair: &GearPair, cfg: &MultibodyConfig) -> Result<Setup> {
+    setup_with(pair, cfg, None)
+}
+
+/// [`setup`] with each tooth's manufacturing deviations in the contact
+/// ([`flank`]); all-zero deviations are the ideal teeth (the same numbers).
+pub fn setup_with(
+    pair: &GearPair,
+    cfg: &MultibodyConfig,
+    deviations: Option<&PairDeviations>,
+) -> Result<Setup> {
     let geom = ContactGeometry::from_pair(pair);
     let jbt = geom.transverse_backlash_at(geom.center_distance);
     let mut contact = ToothContact::new(
@@ -95,6 +107,16 @@ pub fn setup(pair: &GearPair, cfg: &MultibodyConfig) -> Result<Setup> {
     contact.edge_taper = cfg.edge_taper;
     contact.half_phase_error = cfg.half_phase_error;
     contact.half_lead_error = cfg.half_lead_error;
+    if let Some(d) = deviations.filter(|d| !d.is_zero()) {
+        let rs = geom.pinion_base_radius + geom.gear_base_radius;
+        let alpha_w0 = (rs / geom.center_distance).min(1.0).acos();
+        contact.set_deviations(Some(flank::MeshDeviations::from_pair(
+            d,
+            [pair.pinion.teeth as usize, pair.gear.teeth as usize],
+            pair.pinion.transverse_pressure_angle.cos(),
+            alpha_w0,
+        )?));
+    }
     let inertia = [pair.pinion.polar_inertia, pair.gear.polar_inertia];
     let mass = [pair.pinion.mass, pair.gear.mass];
     for (i, name) in ["pinion", "gear"].iter().enumerate() {
@@ -190,6 +212,16 @@ fn check_penetration(pair: &GearPair, cfg: &MultibodyConfig, geom: &ContactGeome
 pub fn simulate(
     pair: &GearPair,
     cfg: &MultibodyConfig,
+    progress: impl FnMut(f64, f64),
+) -> Result<StartupOutcome> {
+    simulate_with(pair, cfg, None, progress)
+}
+
+/// [`simulate`] with each tooth's manufacturing deviations in the contact.
+pub fn simulate_with(
+    pair: &GearPair,
+    cfg: &MultibodyConfig,
+    deviations: Option<&PairDeviations>,
     mut progress: impl FnMut(f64, f64),
 ) -> Result<StartupOutcome> {
     let started = std::time::Instant::now();
@@ -198,7 +230,7 @@ pub fn simulate(
         options: opts,
         reference_speed: w_ref,
         transverse_backlash: jbt,
-    } = setup(pair, cfg)?;
+    } = setup_with(pair, cfg, deviations)?;
     let n = model.initial_state().len();
     let mut bdf = Bdf::new(n, opts)?;
     let n_out = cfg.output_steps;

@@ -54,6 +54,7 @@
 //! the flanks' radii of curvature) and the Adams coefficient μ(v).
 
 use crate::adams::{Friction, Impact};
+use crate::flank::{MeshDeviations, RunoutTerms};
 use std::f64::consts::PI;
 
 /// The flank geometry of a pair of rigid involute helical gears (SI units).
@@ -209,6 +210,9 @@ pub struct ToothContact {
     /// of action, as f_Hβ): the flank offset grows linearly across the half, from
     /// −f/2 at one edge to +f/2 at the other (added to the phase error; 0 at the half's centre).
     pub half_lead_error: f64,
+    /// Each tooth's manufacturing deviations ([`crate::flank`]); `None` = ideal teeth
+    /// (the code path of the ideal mesh, untouched).
+    deviations: Option<Box<MeshDeviations>>,
     // Derived.
     slice_impact: Impact,
     phi02: f64,
@@ -278,7 +282,18 @@ impl ToothContact {
             edge_taper: 0.0,
             half_phase_error: 0.0,
             half_lead_error: 0.0,
+            deviations: None,
         }
+    }
+
+    /// Give the teeth their deviations (`None`: ideal teeth).
+    pub fn set_deviations(&mut self, d: Option<MeshDeviations>) {
+        self.deviations = d.map(Box::new);
+    }
+
+    /// The teeth's deviations, if any.
+    pub fn deviations(&self) -> Option<&MeshDeviations> {
+        self.deviations.as_deref()
     }
 
     /// Backlash along the transverse line of action at the assembled centre distance.
@@ -329,6 +344,13 @@ impl ToothContact {
         let rel_v = [s.vel[1][0] - s.vel[0][0], s.vel[1][1] - s.vel[0][1]];
         let c1 = [s.disp[0][0], s.disp[0][1]];
         let c2 = [g.center_distance + s.disp[1][0], s.disp[1][1]];
+        let dev = self.deviations.as_deref();
+        let runout = dev.map_or(RunoutTerms::default(), |d| {
+            d.runout_terms(s.angle, s.speed, alpha_w, gamma)
+        });
+        // The path of contact in roll distance from T₁ (the deviations' roll fraction).
+        let x_a = self.xi1_min.max(big_l - self.rho2_max);
+        let x_len = (self.xi1_max.min(big_l - self.rho2_min) - x_a).max(f64::MIN_POSITIVE);
         for h in 0..2 {
             let hand = if h == 0 { 1.0 } else { -1.0 };
             let zc = g.half_center(h);
@@ -363,27 +385,62 @@ impl ToothContact {
                         0.0
                     };
                     let raw = rs * inv_w - rb1 * psi1 - rb2 * psi2r - sigma * offset;
-                    let gap = wrap(raw, self.wrap_center, p);
-                    if let Some(d) = detail.as_deref_mut() {
-                        let m = if si == 0 {
-                            &mut d[h].min_drive_gap
-                        } else {
-                            &mut d[h].min_back_gap
-                        };
-                        *m = m.min(gap);
+                    let ideal_gap = wrap(raw, self.wrap_center, p);
+                    // Runout: the same offset for every pair of this side (0 if none:
+                    // x − 0 = x, the ideal numbers to the bit).
+                    let gap = ideal_gap - runout.material[si];
+                    let gap_rate = gdot_rigid - runout.rate[si];
+                    // Per-tooth deviations of the drive flanks: each pair its own gap.
+                    let per_tooth = dev.filter(|_| si == 0);
+                    match per_tooth {
+                        None => {
+                            if let Some(d) = detail.as_deref_mut() {
+                                let m = if si == 0 {
+                                    &mut d[h].min_drive_gap
+                                } else {
+                                    &mut d[h].min_back_gap
+                                };
+                                *m = m.min(gap);
+                            }
+                            if gap >= 0.0 {
+                                continue;
+                            }
+                        }
+                        Some(d) => {
+                            if detail.is_none() && gap - d.drive_bound(h) >= 0.0 {
+                                continue;
+                            }
+                        }
                     }
-                    if gap >= 0.0 {
-                        continue;
-                    }
-                    let delta = -gap * self.cos_bb;
-                    let delta_rate = -gdot_rigid * self.cos_bb;
+                    let delta_ideal = -gap * self.cos_bb;
+                    let rate_ideal = -gap_rate * self.cos_bb;
+                    // Wraps of the gap (pairs pinion tooth t with gear tooth t + wraps).
+                    let wraps = ((raw - (self.wrap_center - 0.5 * p)) / p).floor() as i64;
+                    let hz = (if h == 0 { zc - z } else { z - zc }) / g.face_width;
+                    let mut pair_min = f64::INFINITY;
                     let u = rb1 * (psi1 + alpha_w) / p;
                     let base = u.floor();
                     let mut xi = (u - base) * p;
                     let mut idx = 0i64;
                     while xi <= self.xi1_max {
-                        let rho2 = big_l - xi - gap;
-                        if xi >= self.xi1_min && rho2 >= self.rho2_min && rho2 <= self.rho2_max {
+                        let (gap_pair, delta, delta_rate) = match per_tooth {
+                            None => (gap, delta_ideal, rate_ideal),
+                            Some(d) => {
+                                // Entry-order number t = −k of the geometric tooth k.
+                                let t = base as i64 - idx;
+                                let x = ((xi - x_a) / x_len).clamp(0.0, 1.0);
+                                let (m, dm_dx) = d.drive_material(h, t, wraps, x, hz);
+                                let gp = gap - m;
+                                let rate = gap_rate - dm_dx * rb1 * s.speed[0] / x_len;
+                                (gp, -gp * self.cos_bb, -rate * self.cos_bb)
+                            }
+                        };
+                        let rho2 = big_l - xi - gap_pair;
+                        if xi >= self.xi1_min
+                            && rho2 >= self.rho2_min
+                            && rho2 <= self.rho2_max
+                            && gap_pair < 0.0
+                        {
                             let mut fnorm = self.slice_impact.force(delta, delta_rate);
                             if self.edge_taper > 0.0 {
                                 let margin = (xi - self.xi1_min)
@@ -429,8 +486,21 @@ impl ToothContact {
                                 }
                             }
                         }
+                        if per_tooth.is_some()
+                            && xi >= self.xi1_min
+                            && rho2 >= self.rho2_min
+                            && rho2 <= self.rho2_max
+                        {
+                            pair_min = pair_min.min(gap_pair);
+                        }
                         xi += p;
                         idx += 1;
+                    }
+                    if let (Some(_), Some(d)) = (per_tooth, detail.as_deref_mut()) {
+                        // The smallest gap of the pairs in the path (the runout-shifted
+                        // common gap if none is): with zero deviations the ideal gap.
+                        let shown = if pair_min.is_finite() { pair_min } else { gap };
+                        d[h].min_drive_gap = d[h].min_drive_gap.min(shown);
                     }
                 }
             }
@@ -443,7 +513,7 @@ impl ToothContact {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use herringbone_core::involute::inv;
 
@@ -476,7 +546,7 @@ mod tests {
         }
     }
 
-    fn contact(a: f64, slices: usize) -> ToothContact {
+    pub(crate) fn contact(a: f64, slices: usize) -> ToothContact {
         let g = paper002_geometry(a);
         let im = Impact {
             stiffness: 2.9e6 * 1e3f64.powf(1.5),

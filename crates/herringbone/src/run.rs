@@ -195,6 +195,9 @@ pub fn run_with(inputs: &Inputs, analysis: &Analysis, progress: Progress) -> Res
     assumptions.extend(crate::assumed::for_analysis(inputs, analysis));
     assumptions.extend(results.assumptions());
     assumptions.extend(crate::stages::deviations_ignored(inputs, analysis));
+    assumptions.extend(crate::stages::multibody_deviation_assumption(
+        inputs, analysis,
+    ));
     assumptions.extend(crate::stages::deviation_impact_assumption(inputs, analysis));
     Ok(Outcome {
         results,
@@ -245,9 +248,12 @@ fn run_results(inputs: &Inputs, analysis: &Analysis, progress: Progress) -> Resu
         }
         Analysis::Simulate => match &inputs.multibody {
             Some(cfg) => {
-                let o = herringbone_multibody::simulate(inputs.pair()?, cfg, |t, end| {
-                    progress("multibody", t, end)
-                })?;
+                let o = herringbone_multibody::simulate_with(
+                    inputs.pair()?,
+                    cfg,
+                    inputs.deviations.as_ref().map(|d| &d.deviations),
+                    |t, end| progress("multibody", t, end),
+                )?;
                 Ok(Results::Startup(Box::new(o)))
             }
             None => crate::pipeline::simulate_inputs_with(inputs, progress)

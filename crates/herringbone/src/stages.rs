@@ -73,6 +73,32 @@ pub fn deviation_impact_assumption(
     ))
 }
 
+/// With `[deviations]`, the multibody start-up's contact takes each tooth's
+/// deviations as normal offsets of its flanks, slice by slice
+/// (herringbone-multibody `flank`): said, with how.
+pub fn multibody_deviation_assumption(
+    inputs: &Inputs,
+    analysis: &crate::Analysis,
+) -> Option<herringbone_core::Assumption> {
+    if !(matches!(analysis, crate::Analysis::Simulate)
+        && inputs.multibody.is_some()
+        && has_deviations(inputs))
+    {
+        return None;
+    }
+    Some(herringbone_core::Assumption::new(
+        "deviations.multibody",
+        "each tooth's pitch, profile, helix and runout deviations in the contact",
+        "every slice of every tooth pair gets the two drive flanks' material offset \
+         (cos alpha_t x flank position, f_Halpha (x - 1/2), f_falpha (1/3 - (2x - 1)^2), \
+         f_Hbeta (1/2 - z/b), runout projected on the line of action; the LTCA window's \
+         convention) subtracted from its gap, penetration cos beta_b times it; teeth \
+         numbered in the order they enter, tooth 0 with tooth 0 at t = 0; back flanks \
+         take the runout only (the data are per working flank); force direction and \
+         lever arms of the ideal flank",
+    ))
+}
+
 /// Said, not silent: the analyses that do not take the `[deviations]` (every one
 /// but the lumped models' `simulate` and the studies made of it) get an
 /// assumption, printed as a note, that they ran the ideal mesh. `None` without
@@ -86,14 +112,9 @@ pub fn deviations_ignored(
         return None;
     }
     let (what, why) = match analysis {
-        A::Simulate if inputs.multibody.is_none() => return None,
-        A::Sweep(_) => return None,
-        A::Simulate => (
-            "the multibody start-up",
-            "its contact model meshes the ideal tooth geometry; the window tables \
-             (LTCA with every pair's deviations) feed the lumped models (12dof, 6dof, \
-             torsional) only",
-        ),
+        // The lumped models take the window tables, the multibody start-up each
+        // tooth's deviations on its flanks (`multibody_deviation_assumption`).
+        A::Simulate | A::Sweep(_) => return None,
         A::Modal => (
             "modal",
             "the linearised model uses the ideal cycle's mean mesh stiffness (the \

@@ -226,8 +226,8 @@ fn dynamic_factor_of_a_standing_out_tooth_does_not_depend_on_the_ltca_resolution
 }
 
 /// Said, not silent: analyses that run the ideal mesh although the case has
-/// deviations record (and print) that they ignored them; the lumped simulate,
-/// which uses them, does not.
+/// deviations record (and print) that they ignored them; the lumped simulate
+/// and the multibody start-up, which use them, do not (the start-up says how).
 #[test]
 fn analyses_that_ignore_deviations_say_so() {
     let d = tmp("ignored");
@@ -251,8 +251,14 @@ fn analyses_that_ignore_deviations_say_so() {
         file: d.join("mb.toml").display().to_string(),
     })
     .unwrap();
-    let x = herringbone::stages::deviations_ignored(&mb, &Analysis::Simulate).unwrap();
-    assert_eq!(x.value, "ignored by the multibody start-up");
+    // It takes them (each tooth's flank offsets in its contact) and says how.
+    assert!(herringbone::stages::deviations_ignored(&mb, &Analysis::Simulate).is_none());
+    let x = herringbone::stages::multibody_deviation_assumption(&mb, &Analysis::Simulate).unwrap();
+    assert_eq!(x.key, "deviations.multibody");
+    assert!(x.value.contains("pitch, profile, helix and runout"));
+    assert!(
+        herringbone::stages::multibody_deviation_assumption(&inputs, &Analysis::Simulate).is_none()
+    );
     // Without deviations nothing is said.
     let ideal = Inputs::from_case(&case("", &d)).unwrap();
     assert!(herringbone::stages::deviations_ignored(&ideal, &Analysis::Modal).is_none());

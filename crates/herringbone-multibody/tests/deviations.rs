@@ -1,0 +1,159 @@
+//! Each tooth's manufacturing deviations in the multibody contact (issue 17 item 2):
+//! a tooth standing out loads only its own pairs, once per pinion revolution, and
+//! zero deviations are the ideal start-up bit for bit.
+
+use herringbone_core::Doc;
+use herringbone_geometry::deviation::PairDeviations;
+use herringbone_geometry::GearPair;
+use herringbone_multibody::config::MultibodyConfig;
+use herringbone_multibody::flank::{FlankCoefficients, MeshDeviations};
+use herringbone_multibody::mesh::BodyState;
+use herringbone_multibody::{setup_with, simulate, simulate_with};
+use std::f64::consts::PI;
+
+fn inputs(end_s: f64, steps: usize) -> (GearPair, MultibodyConfig) {
+    let path = format!(
+        "{}/../../examples/paper002_startup_backlash_0.1.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let text = std::fs::read_to_string(path).unwrap();
+    let text = text
+        .replace("end_time_s = 0.5", &format!("end_time_s = {end_s}"))
+        .replace("output_steps = 10000", &format!("output_steps = {steps}"));
+    let doc = Doc::parse(&text, "test.toml").unwrap();
+    let pair = herringbone_geometry::case::from_doc(&doc).unwrap();
+    let cfg = MultibodyConfig::from_doc(
+        &doc,
+        pair.operating.pinion_speed,
+        pair.operating.load_torque,
+        2.0 * pair.face_width + pair.groove_width,
+    )
+    .unwrap();
+    (pair, cfg)
+}
+
+/// Pinion tooth 7 (entry order) standing out by e·(1 − 1/z₁) through its single
+/// pitch deviations f_pt,7 = e, f_pt,8 = −e (every other flank moves by −e/z₁, the
+/// mean the positions are referred to). Along a rigid mesh motion with a few µm of
+/// penetration, the gear torque differs from the same deviations with tooth 7
+/// like the others exactly where tooth 7 is in mesh: one window per pinion
+/// revolution, 2π apart, as long as a tooth stays in mesh, and larger (more
+/// material, more force) — and bit for bit equal everywhere else.
+#[test]
+fn one_standing_out_tooth_changes_the_force_once_per_pinion_revolution() {
+    let (pair, cfg) = inputs(0.01, 10);
+    let (z1, z2) = (pair.pinion.teeth as usize, pair.gear.teeth as usize);
+    let e = 10e-6;
+    let mut dev = PairDeviations::zero(z1, z2);
+    for h in 0..2 {
+        dev.pinion.halves[h][7].f_pt = e;
+        dev.pinion.halves[h][8].f_pt = -e;
+    }
+    let su = setup_with(&pair, &cfg, Some(&dev)).unwrap();
+    let with = su.model.contact.clone();
+    assert!(with.deviations().is_some());
+    // The reference: the same coefficients with tooth 7 moved like tooth 0.
+    let cos_at = pair.pinion.transverse_pressure_angle.cos();
+    let table = |h: usize| {
+        let pos = dev.pinion.pitch_positions(h);
+        let mut v: Vec<FlankCoefficients> = pos
+            .iter()
+            .map(|p| FlankCoefficients {
+                offset: cos_at * p,
+                ..Default::default()
+            })
+            .collect();
+        v[7] = v[0];
+        [v, vec![FlankCoefficients::default(); z2]]
+    };
+    let mut reference = with.clone();
+    reference.set_deviations(Some(MeshDeviations::from_coefficients(
+        [table(0), table(1)],
+        [Default::default(); 2],
+        0.0,
+    )));
+    let (rb1, rb2) = (with.geom.pinion_base_radius, with.geom.gear_base_radius);
+    let g0 = with.initial_drive_gap;
+    let per_cycle = 40;
+    let n = 3 * z1 * per_cycle;
+    let step = 2.0 * PI / (z1 * per_cycle) as f64;
+    let mut windows: Vec<(usize, usize)> = Vec::new();
+    for i in 0..n {
+        let th1 = i as f64 * step;
+        let s = BodyState {
+            angle: [th1, (rb1 * th1 - g0 - 5e-6) / rb2],
+            ..Default::default()
+        };
+        let (a, b) = (with.forces(&s, None), reference.forces(&s, None));
+        assert!(b.torque[1] > 0.0, "the mesh carries load at sample {i}");
+        if a == b {
+            continue;
+        }
+        // 10 µm more material on one pair of a mesh carrying ~5 µm: a large increase.
+        assert!(a.torque[1] > b.torque[1], "sample {i}: {a:?} vs {b:?}");
+        match windows.last_mut() {
+            Some(w) if w.1 + 1 == i => w.1 = i,
+            _ => windows.push((i, i)),
+        }
+    }
+    assert_eq!(windows.len(), 3, "{windows:?}");
+    let cycle = |k: usize| k as f64 / per_cycle as f64;
+    for w in &windows {
+        // In mesh for the total contact ratio of a half plus the halves' stagger:
+        // between 1 and 6 mesh cycles for this pair (ε_α ≈ 1.7, ε_β ≈ 2).
+        let len = cycle(w.1 - w.0 + 1);
+        assert!((1.0..6.0).contains(&len), "{w:?}: {len} cycles");
+    }
+    // Once per pinion revolution: the windows start z₁ mesh cycles apart.
+    for k in 1..3 {
+        assert_eq!(windows[k].0 - windows[k - 1].0, z1 * per_cycle);
+    }
+}
+
+/// Zero deviations: the start-up equals the ideal one bit for bit.
+#[test]
+fn zero_deviations_give_the_ideal_start_up() {
+    let (pair, cfg) = inputs(0.02, 200);
+    let ideal = simulate(&pair, &cfg, |_, _| {}).unwrap();
+    let zero = PairDeviations::zero(pair.pinion.teeth as usize, pair.gear.teeth as usize);
+    let mut with = simulate_with(&pair, &cfg, Some(&zero), |_, _| {}).unwrap();
+    with.summary.wall_time_s = ideal.summary.wall_time_s;
+    assert_eq!(with, ideal);
+}
+
+/// Runout e of the pinion: the drive and back gaps move by the eccentricity's
+/// projections on their lines of action: e cos(θ₁ + φ) on the drive side,
+/// −e cos(θ₁ + φ − 2α_w) on the back side (γ = 0), so the backlash changes by
+/// −2 e sin α_w sin(θ₁ + φ − α_w): 2 e sin α_w less when e points at the gear.
+#[test]
+fn pinion_runout_moves_the_gaps_by_its_projections() {
+    let (pair, cfg) = inputs(0.01, 10);
+    let (z1, z2) = (pair.pinion.teeth as usize, pair.gear.teeth as usize);
+    let mut dev = PairDeviations::zero(z1, z2);
+    dev.pinion.runout.eccentricity = 8e-6;
+    dev.pinion.runout.phase = 0.4;
+    let ideal = setup_with(&pair, &cfg, None).unwrap().model.contact;
+    let with = setup_with(&pair, &cfg, Some(&dev)).unwrap().model.contact;
+    let rs = ideal.geom.pinion_base_radius + ideal.geom.gear_base_radius;
+    let aw = (rs / ideal.geom.center_distance).acos();
+    for i in 0..30 {
+        let th1 = i as f64 * 0.21;
+        let s = BodyState {
+            angle: [
+                th1,
+                th1 * ideal.geom.pinion_base_radius / ideal.geom.gear_base_radius,
+            ],
+            ..Default::default()
+        };
+        let mut d0 = [Default::default(); 2];
+        let mut d1 = [Default::default(); 2];
+        ideal.forces(&s, Some(&mut d0));
+        with.forces(&s, Some(&mut d1));
+        let drive = 8e-6 * (th1 + 0.4).cos();
+        let back = -8e-6 * (th1 + 0.4 - 2.0 * aw).cos();
+        let (a0, a1): (&herringbone_multibody::mesh::HalfForces, _) = (&d0[0], &d1[0]);
+        // 1e-15 m: round-off of gaps of ~50 µm (ε ≈ 1e-20 m) and of the cosines.
+        assert!((a0.min_drive_gap - drive - a1.min_drive_gap).abs() < 1e-15);
+        assert!((a0.min_back_gap - back - a1.min_back_gap).abs() < 1e-15);
+    }
+}
