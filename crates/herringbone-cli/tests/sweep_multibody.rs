@@ -82,3 +82,39 @@ fn backlash_sweep_on_multibody_model_shows_papers_trend_and_resumes() {
     let v: serde_json::Value = serde_json::from_slice(&second.stdout).unwrap();
     assert_eq!(v["resumed_points"].as_u64(), Some(2), "{v}");
 }
+
+/// The multibody contact takes each tooth's deviations, so a tolerance study of a
+/// start-up case runs (the sweep's check once refused `deviations.sample` as never read
+/// by the multibody model) and its gearboxes differ: the start-up peak force is not the
+/// same for every sample.
+#[test]
+fn tolerance_study_of_a_multibody_start_up_draws_different_gearboxes() {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+    let out = Command::new(env!("CARGO_BIN_EXE_herringbone"))
+        .current_dir(root)
+        .args([
+            "tolerance",
+            "examples/paper002_startup_backlash_0.1.toml",
+            "--grade",
+            "6",
+            "--samples",
+            "4",
+            "--seed",
+            "1",
+            "--json",
+            "--quiet",
+        ])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let o = v["outputs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|o| o["key"] == "startup_peak_mesh_force_n")
+        .unwrap_or_else(|| panic!("no start-up peak in {v}"));
+    let (lo, hi) = (o["min"].as_f64().unwrap(), o["max"].as_f64().unwrap());
+    assert!(hi > lo, "every sample gave {lo} N");
+}

@@ -104,6 +104,11 @@ pub const OUTPUT_KEYS: &[&str] = &[
     ROOT_STRESS_KEYS[1],
     BEARING_KEYS[0],
     BEARING_KEYS[1],
+    // The multibody start-up's own (papers 002/003: the start-up peak and the steady
+    // fluctuation); absent from a lumped outcome, so left out there.
+    "startup_peak_mesh_force_n",
+    "steady_mesh_force_fluctuation_n",
+    "steady_speed_range_deg_s",
 ];
 
 /// The peak root stresses [`Derivation`] adds (pinion, gear).

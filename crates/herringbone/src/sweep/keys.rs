@@ -14,7 +14,7 @@ use herringbone_core::{Error, Result};
 fn reads(i: &Inputs, a: &Analysis) -> String {
     let d = &i.dynamics;
     let lumped = || {
-        // tol hook: the [deviations] section (grade/seed/sample) feeds the lumped models.
+        // The [deviations] section (grade/seed/sample) feeds the lumped models.
         let mut s = format!("{:?}|{:?}|{:?}", d, i.stiffness.stagger, i.deviations);
         if !d.is_lumped() {
             s += &format!("|{:?}", i.pair);
@@ -32,7 +32,10 @@ fn reads(i: &Inputs, a: &Analysis) -> String {
         Analysis::Geometry => format!("{:?}", i.pair),
         Analysis::Stiffness => format!("{:?}|{:?}", i.pair, i.stiffness),
         Analysis::Impact => format!("{:?}|{:?}|{:?}", i.pair, i.stiffness, i.impact),
-        Analysis::Simulate if i.multibody.is_some() => format!("{:?}|{:?}", i.pair, i.multibody),
+        // The start-up's contact takes each tooth's deviations (herringbone-multibody flank.rs).
+        Analysis::Simulate if i.multibody.is_some() => {
+            format!("{:?}|{:?}|{:?}", i.pair, i.multibody, i.deviations)
+        }
         Analysis::Simulate => lumped(),
         Analysis::Modal if i.structure.has_structure() => format!("{:?}", i.structure),
         Analysis::Modal => lumped(),
