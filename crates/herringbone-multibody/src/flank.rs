@@ -51,7 +51,7 @@
 //! ẋ = r_b1 ω₁ / (ξ_E − ξ_A) (the bodies' centre motion, which moves x too, is
 //! left out of that rate: second order).
 
-use herringbone_core::{Error, Result};
+use herringbone_core::Result;
 use herringbone_geometry::deviation::{PairDeviations, Runout};
 
 /// One drive flank's per-tooth coefficients (m, transverse, + = more material).
@@ -111,15 +111,7 @@ impl MeshDeviations {
         alpha_w0: f64,
     ) -> Result<Self> {
         let [z1, z2] = teeth;
-        if dev.pinion.halves.iter().any(|h| h.len() != z1)
-            || dev.gear.halves.iter().any(|h| h.len() != z2)
-        {
-            return Err(Error::input(
-                "deviations",
-                "<per-tooth lists>",
-                format!("need {z1} pinion and {z2} gear teeth per half"),
-            ));
-        }
+        dev.check_teeth([z1, z2])?;
         let table = |g: &herringbone_geometry::deviation::GearDeviations, h: usize| {
             let pos = g.pitch_positions(h);
             g.halves[h]

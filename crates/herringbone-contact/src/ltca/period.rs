@@ -226,15 +226,7 @@ impl PeriodModel {
             ));
         }
         let [z1, z2] = self.teeth;
-        if dev.pinion.halves.iter().any(|h| h.len() != z1)
-            || dev.gear.halves.iter().any(|h| h.len() != z2)
-        {
-            return Err(Error::input(
-                "deviations",
-                "<per-tooth lists>",
-                format!("need {z1} pinion and {z2} gear teeth per half"),
-            ));
-        }
+        dev.check_teeth([z1, z2])?;
         out.cycles = cycles;
         out.positions = n;
         out.teeth = self.teeth;

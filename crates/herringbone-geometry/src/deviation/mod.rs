@@ -117,6 +117,21 @@ pub struct PairDeviations {
 }
 
 impl PairDeviations {
+    /// Refuse deviations drawn or read for other tooth counts than the pair's
+    /// `[z1, z2]` (each half of each gear lists one entry per tooth).
+    pub fn check_teeth(&self, [z1, z2]: [usize; 2]) -> herringbone_core::Result<()> {
+        if self.pinion.halves.iter().any(|h| h.len() != z1)
+            || self.gear.halves.iter().any(|h| h.len() != z2)
+        {
+            return Err(herringbone_core::Error::input(
+                "deviations",
+                "<per-tooth lists>",
+                format!("need {z1} pinion and {z2} gear teeth per half"),
+            ));
+        }
+        Ok(())
+    }
+
     /// An ideal pair.
     pub fn zero(pinion_teeth: usize, gear_teeth: usize) -> Self {
         PairDeviations {
