@@ -2,7 +2,7 @@
 //! a tooth standing out loads only its own pairs, once per pinion revolution, and
 //! zero deviations are the ideal start-up bit for bit.
 
-use herringbone_core::Doc;
+mod common;
 use herringbone_geometry::deviation::PairDeviations;
 use herringbone_geometry::GearPair;
 use herringbone_multibody::config::MultibodyConfig;
@@ -20,16 +20,7 @@ fn inputs(end_s: f64, steps: usize) -> (GearPair, MultibodyConfig) {
     let text = text
         .replace("end_time_s = 0.5", &format!("end_time_s = {end_s}"))
         .replace("output_steps = 10000", &format!("output_steps = {steps}"));
-    let doc = Doc::parse(&text, "test.toml").unwrap();
-    let pair = herringbone_geometry::case::from_doc(&doc).unwrap();
-    let cfg = MultibodyConfig::from_doc(
-        &doc,
-        pair.operating.pinion_speed,
-        pair.operating.load_torque,
-        2.0 * pair.face_width + pair.groove_width,
-    )
-    .unwrap();
-    (pair, cfg)
+    common::inputs(&text)
 }
 
 /// Pinion tooth 7 (entry order) standing out by e·(1 − 1/z₁) through its single

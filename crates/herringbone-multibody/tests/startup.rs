@@ -4,9 +4,8 @@
 //! validation notes; here shortened runs (the same physics, fewer output steps)
 //! keep the suite fast.
 
-use herringbone_core::Doc;
-use herringbone_geometry::GearPair;
-use herringbone_multibody::config::MultibodyConfig;
+mod common;
+use common::inputs;
 use herringbone_multibody::{
     mesh::ContactGeometry, simulate, split_bearings, StartupOutcome, StartupSummary,
 };
@@ -25,20 +24,6 @@ fn case(backlash_mm: f64, end_s: f64, steps: usize, extra: &str) -> String {
         .replace("end_time_s = 0.5", &format!("end_time_s = {end_s}"))
         .replace("output_steps = 10000", &format!("output_steps = {steps}"));
     format!("{text}\n{extra}")
-}
-
-/// The validated pair and `[multibody]` settings of a case text.
-fn inputs(text: &str) -> (GearPair, MultibodyConfig) {
-    let doc = Doc::parse(text, "test.toml").unwrap();
-    let pair = herringbone_geometry::case::from_doc(&doc).unwrap();
-    let cfg = MultibodyConfig::from_doc(
-        &doc,
-        pair.operating.pinion_speed,
-        pair.operating.load_torque,
-        2.0 * pair.face_width + pair.groove_width,
-    )
-    .unwrap();
-    (pair, cfg)
 }
 
 fn run(text: &str) -> StartupOutcome {
