@@ -115,7 +115,9 @@ pub fn spectrum(x: &[f64], fs: f64) -> Result<Spectrum> {
         .iter()
         .enumerate()
         .map(|(k, c)| {
-            let a = c.norm() / wsum;
+            // √(re² + im²) rather than `norm` (libm hypot): a tenth of the
+            // statistics of a simulation, and no bin is near over- or underflow.
+            let a = c.norm_sqr().sqrt() / wsum;
             // DC and Nyquist appear once; every other bin is folded (×2).
             if k == 0 || (n.is_multiple_of(2) && k == n / 2) {
                 a
@@ -225,6 +227,31 @@ pub struct OrderPeak {
     pub amplitude: f64,
 }
 
+/// A spectral line (amplitude, bin) ordered by amplitude (`total_cmp`), then
+/// by the lower bin first.
+#[derive(Debug, Clone, Copy)]
+struct Peak(f64, usize);
+
+impl PartialEq for Peak {
+    fn eq(&self, o: &Self) -> bool {
+        self.cmp(o).is_eq()
+    }
+}
+
+impl Eq for Peak {}
+
+impl PartialOrd for Peak {
+    fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(o))
+    }
+}
+
+impl Ord for Peak {
+    fn cmp(&self, o: &Self) -> std::cmp::Ordering {
+        self.0.total_cmp(&o.0).then(o.1.cmp(&self.1))
+    }
+}
+
 /// The `n` largest peaks of `s` above DC, largest first, each with its mesh order
 /// f / f_m. A peak is a local maximum of the amplitude; a smaller one within 3 bins
 /// of a larger (the Hann main lobe is ±2 bins wide) is part of it and not listed.
@@ -233,12 +260,15 @@ pub fn largest_peaks(s: &Spectrum, f_mesh: f64, n: usize) -> Vec<OrderPeak> {
     if a.len() < 3 || n == 0 {
         return Vec::new();
     }
-    let mut cand: Vec<usize> = (1..a.len())
+    // Largest first, ties in bin order: a heap of the local maxima, popped only
+    // as far as the n kept need (a record's spectrum has thousands of them; sorting
+    // them all was a fifth of a simulation's statistics).
+    let mut cand: std::collections::BinaryHeap<Peak> = (1..a.len())
         .filter(|&k| a[k] > a[k - 1] && (k + 1 == a.len() || a[k] >= a[k + 1]) && a[k] > 0.0)
+        .map(|k| Peak(a[k], k))
         .collect();
-    cand.sort_by(|&i, &j| a[j].total_cmp(&a[i]));
     let mut kept: Vec<usize> = Vec::with_capacity(n);
-    for k in cand {
+    while let Some(Peak(_, k)) = cand.pop() {
         if kept.len() == n {
             break;
         }
@@ -707,6 +737,35 @@ mod tests {
         assert_eq!(orders, vec![7.0, 8.0, 1.0]);
         // Amplitudes read exactly at bin frequencies (coherent gain removed).
         assert!((p[0].amplitude - 3.0).abs() < 1e-9);
+    }
+
+    proptest::proptest! {
+        /// The heap gives the peaks a full sort of the local maxima gives
+        /// (largest first, ties in bin order, neighbours within 3 bins left out),
+        /// on spectra of few distinct levels so that ties are common.
+        #[test]
+        fn largest_peaks_equal_a_full_sort(levels in proptest::collection::vec(0u8..6, 3..400), n in 0usize..12) {
+            let s = Spectrum {
+                frequency_hz: (0..levels.len()).map(|k| k as f64).collect(),
+                amplitude: levels.iter().map(|&v| f64::from(v) * 0.5).collect(),
+            };
+            let a = &s.amplitude;
+            let mut cand: Vec<usize> = (1..a.len())
+                .filter(|&k| a[k] > a[k - 1] && (k + 1 == a.len() || a[k] >= a[k + 1]) && a[k] > 0.0)
+                .collect();
+            cand.sort_by(|&i, &j| a[j].total_cmp(&a[i]));
+            let mut want: Vec<usize> = Vec::new();
+            for k in cand {
+                if want.len() == n {
+                    break;
+                }
+                if want.iter().all(|&q| q.abs_diff(k) > 3) {
+                    want.push(k);
+                }
+            }
+            let got: Vec<usize> = largest_peaks(&s, 1.0, n).iter().map(|p| p.frequency_hz as usize).collect();
+            proptest::prop_assert_eq!(got, want);
+        }
     }
 
     #[test]

@@ -42,6 +42,7 @@ fn main() {
     let up = Upstream::default();
     let mut times = Vec::new();
     let mut sum = 0.0;
+    let mut integ: Vec<f64> = Vec::new();
     for _ in 0..repeats.max(1) {
         let t0 = std::time::Instant::now();
         // Contiguous parts, a multiple of LANES each (the batches stay full).
@@ -61,9 +62,13 @@ fn main() {
         });
         times.push(t0.elapsed().as_secs_f64());
         sum = 0.0;
+        integ.push(0.0);
         for r in rms {
             match r {
-                Ok(v) => sum += v,
+                Ok((v, w)) => {
+                    sum += v;
+                    *integ.last_mut().unwrap_or(&mut 0.0) += w;
+                }
                 Err(e) => {
                     eprintln!("{e}");
                     std::process::exit(1);
@@ -72,11 +77,13 @@ fn main() {
         }
     }
     times.sort_by(f64::total_cmp);
+    integ.sort_by(f64::total_cmp);
     println!(
-        "{{\"mode\": \"{mode}\", \"cases\": {n}, \"threads\": {threads}, \"repeats\": {}, \"wall_s_min\": {:.6}, \"wall_s_median\": {:.6}, \"rms_mesh_sum\": {sum:.10}}}",
+        "{{\"mode\": \"{mode}\", \"cases\": {n}, \"threads\": {threads}, \"repeats\": {}, \"wall_s_min\": {:.6}, \"wall_s_median\": {:.6}, \"integration_s_min\": {:.6}, \"rms_mesh_sum\": {sum:.10}}}",
         times.len(),
         times[0],
-        times[times.len() / 2]
+        times[times.len() / 2],
+        integ[0]
     );
 }
 
@@ -85,11 +92,14 @@ fn run(
     mode: &str,
     cases: &[DynamicsSettings],
     up: &Upstream,
-) -> Vec<herringbone_core::Result<f64>> {
+) -> Vec<herringbone_core::Result<(f64, f64)>> {
     let mut rms = Vec::new();
     if mode == "scalar" {
         for s in cases {
-            rms.push(simulate(None, up, s).map(|o| o.summary.rms_mesh_acceleration_m_s2));
+            rms.push(
+                simulate(None, up, s)
+                    .map(|o| (o.summary.rms_mesh_acceleration_m_s2, o.summary.wall_time_s)),
+            );
         }
     } else {
         for chunk in cases.chunks(LANES) {
@@ -102,7 +112,7 @@ fn run(
                 })
                 .collect();
             for r in simulate_batch(&bc) {
-                rms.push(r.map(|o| o.summary.rms_mesh_acceleration_m_s2));
+                rms.push(r.map(|o| (o.summary.rms_mesh_acceleration_m_s2, o.summary.wall_time_s)));
             }
         }
     }

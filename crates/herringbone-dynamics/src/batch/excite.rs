@@ -20,7 +20,8 @@
 //! inside it (most of the period).
 //!
 //! The record needs k_m unfused (the scalar `mesh_state` reads the table without
-//! FMA), so a read gives both values from the same index and weight.
+//! FMA): a sample reads the table again for it ([`HalfLanes::plain`]), so the
+//! excitations of every step carry only what the stages use.
 
 use super::LANES;
 use crate::excitation::{PhaseTable, Pulse};
@@ -106,10 +107,10 @@ impl HalfLanes {
         fr
     }
 
-    /// k_m (fused if `FMA`), k_m unfused (the record's) and F_s of every lane at
-    /// `t`.
+    /// The phase fraction φ, the table interval (k_i, k_{i+1} − k_i) and the
+    /// weight w of every lane at `t`.
     #[inline(always)]
-    pub(crate) fn at<const FMA: bool>(&self, t: &V, inv_tm: &V) -> Half {
+    fn read(&self, t: &V, inv_tm: &V) -> (V, V, V, V) {
         let fr = self.phase(t, inv_tm);
         let mut fi = [0.0; LANES];
         let mut w = [0.0; LANES];
@@ -137,11 +138,16 @@ impl HalfLanes {
                 d[l] = d0;
             }
         }
+        (fr, w, a, d)
+    }
+
+    /// k_m (fused if `FMA`) and F_s of every lane at `t`.
+    #[inline(always)]
+    pub(crate) fn at<const FMA: bool>(&self, t: &V, inv_tm: &V) -> Half {
+        let (fr, w, a, d) = self.read(t, inv_tm);
         let mut km = [0.0; LANES];
-        let mut km_plain = [0.0; LANES];
         for l in 0..LANES {
             km[l] = herringbone_ode::mul_add_if(FMA, w[l], d[l], a[l]);
-            km_plain[l] = w[l] * d[l] + a[l];
         }
         let mut inside = false;
         for l in 0..LANES {
@@ -153,7 +159,16 @@ impl HalfLanes {
                 fs[l] = self.pulses[l].at(fr[l]);
             }
         }
-        Half { km, km_plain, fs }
+        Half { km, fs }
+    }
+
+    /// k_m unfused (the record's, as the scalar `mesh_state` reads it) of
+    /// every lane at `t`: read again at a sample rather than carried by every
+    /// excitation of every step.
+    #[inline(always)]
+    pub(crate) fn plain(&self, t: &V, inv_tm: &V) -> V {
+        let (_, w, a, d) = self.read(t, inv_tm);
+        std::array::from_fn(|l| w[l] * d[l] + a[l])
     }
 }
 
@@ -162,8 +177,6 @@ impl HalfLanes {
 pub(crate) struct Half {
     /// k_m as the RHS uses it (fused in the FMA copy).
     pub(crate) km: V,
-    /// k_m as the record stores it (never fused).
-    pub(crate) km_plain: V,
     /// The mesh-in pulse F_s.
     pub(crate) fs: V,
 }
@@ -211,12 +224,12 @@ impl SampleLanes {
     }
 
     /// The scalar `accelerations(dydt)` and `mesh_state(t, y)` of every lane,
-    /// with `exc` the excitation at the sample's time and `acc` the RHS's
+    /// with `km_plain` both halves' unfused k_m at the sample's time and `acc` the RHS's
     /// accelerations there. Plain multiplications and additions in the scalar
     /// expressions' order (no FMA: the scalar code has none; `− e` of the window
     /// tables is `− 0.0`, the identity, and left out).
     #[inline(always)]
-    pub(crate) fn sample(&self, exc: &Exc, y: &[V; 24], acc: &[V; 12]) -> Sample {
+    pub(crate) fn sample(&self, km_plain: &[V; 2], y: &[V; 24], acc: &[V; 12]) -> Sample {
         let (q, v) = y.split_at(12);
         let (cb, sbd, rp, rg, b, cm) = (self.cb, self.sbd, self.rp, self.rg, self.b, self.c_m);
         let mut s = Sample {
@@ -225,7 +238,7 @@ impl SampleLanes {
             delta: [[0.0; LANES]; 2],
             delta_dot: [[0.0; LANES]; 2],
             force: [[0.0; LANES]; 2],
-            stiffness: exc.left.km_plain,
+            stiffness: km_plain[0],
         };
         for l in 0..LANES {
             s.mesh_acceleration[l] = acc[0][l] - acc[3][l] + rp[l] * acc[2][l] - rg[l] * acc[5][l];
@@ -241,8 +254,8 @@ impl SampleLanes {
             s.delta[1][l] = d2;
             s.delta_dot[0][l] = dd1;
             s.delta_dot[1][l] = dd2;
-            s.force[0][l] = cm[l] * dd1 + exc.left.km_plain[l] * dead_zone1(d1, b[l]);
-            s.force[1][l] = cm[l] * dd2 + exc.right.km_plain[l] * dead_zone1(d2, b[l]);
+            s.force[0][l] = cm[l] * dd1 + km_plain[0][l] * dead_zone1(d1, b[l]);
+            s.force[1][l] = cm[l] * dd2 + km_plain[1][l] * dead_zone1(d2, b[l]);
         }
         s
     }

@@ -40,7 +40,7 @@ fn splat(x: f64) -> V {
 }
 
 #[inline(always)]
-fn add(a: V, b: V) -> V {
+pub(crate) fn add(a: V, b: V) -> V {
     let mut o = [0.0; LANES];
     for l in 0..LANES {
         o[l] = a[l] + b[l];
@@ -58,7 +58,7 @@ fn sub(a: V, b: V) -> V {
 }
 
 #[inline(always)]
-fn mul(a: V, b: V) -> V {
+pub(crate) fn mul(a: V, b: V) -> V {
     let mut o = [0.0; LANES];
     for l in 0..LANES {
         o[l] = a[l] * b[l];
@@ -189,6 +189,17 @@ impl Lanes12 {
             left: HalfLanes::new(&table, pulse, None),
             right: any_differ.then(|| HalfLanes::new(&table_right, pulse_right, Some(stagger))),
         })
+    }
+
+    /// Both halves' unfused k_m of every lane at `t` (the record's).
+    #[inline(always)]
+    pub(crate) fn plain(&self, t: &V) -> [V; 2] {
+        let left = self.left.plain(t, &self.inv_tm);
+        let right = match &self.right {
+            Some(r) => r.plain(t, &self.inv_tm),
+            None => left,
+        };
+        [left, right]
     }
 
     /// k_m and F_s of both halves of every lane at the lanes' times (the scalar

@@ -24,6 +24,7 @@
 //! The only difference in the outcome is `wall_time_s`: the batch's
 //! integration wall time divided by the number of cases in it.
 
+mod bearings;
 mod excite;
 mod kernel;
 
@@ -32,7 +33,8 @@ use crate::settings::{DynamicsSettings, ModelKind};
 use crate::sim::{Counters, GearModel, Method, Record};
 use crate::simulate::SimulateOutcome;
 use crate::twelve::Model12;
-use excite::{SampleLanes, V};
+use bearings::BearingLanes;
+use excite::{Sample, SampleLanes, V};
 use herringbone_analysis as an;
 use herringbone_core::{Error, Result};
 use herringbone_geometry::GearPair;
@@ -210,13 +212,12 @@ fn grid_of(m: &Model12, s: &DynamicsSettings) -> SampleGrid {
     }
 }
 
-/// A record with room for every kept sample: the channels hold `n` zeros that
-/// the integration overwrites sample by sample (an indexed store instead of a
-/// `push` per channel and lane) and [`truncate_record`] cuts to the samples
-/// written. Content, not capacity, is what equals the scalar `Record`.
+/// An empty record with room for every kept sample ([`Sampler::flush`]
+/// appends a block's samples at a time). Content, not capacity, is what equals
+/// the scalar `Record`.
 fn sized_record(s: &DynamicsSettings, dim: usize) -> Record {
     let n = s.run.keep_cycles as usize * s.run.samples_per_period as usize;
-    let v = || vec![0.0; n];
+    let v = || Vec::with_capacity(n);
     Record {
         time_s: v(),
         mesh_acceleration: v(),
@@ -228,23 +229,6 @@ fn sized_record(s: &DynamicsSettings, dim: usize) -> Record {
         poincare_states: Vec::with_capacity(s.run.keep_cycles as usize * dim),
         samples_per_period: s.run.samples_per_period as usize,
         bearings: Default::default(),
-    }
-}
-
-/// Keep the first `n` samples of every channel.
-fn truncate_record(r: &mut Record, n: usize) {
-    for c in [
-        &mut r.time_s,
-        &mut r.mesh_acceleration,
-        &mut r.axial_acceleration,
-        &mut r.stiffness,
-    ] {
-        c.truncate(n);
-    }
-    for h in 0..2 {
-        r.delta[h].truncate(n);
-        r.delta_dot[h].truncate(n);
-        r.force[h].truncate(n);
     }
 }
 
@@ -292,9 +276,7 @@ fn run_lanes(lanes: &[Lane]) -> Vec<(usize, Result<SimulateOutcome>)> {
         #[inline(always)]
         |(m, y, r, f, ms, run)| integrate::<true>(m, y, r, f, ms, run),
     );
-    for r in &mut records {
-        truncate_record(r, written);
-    }
+    debug_assert!(records.iter().all(|r| r.time_s.len() == written));
     let wall = t0.elapsed().as_secs_f64() / n_real as f64;
     let counters = Counters {
         steps: run.n_steps,
@@ -349,7 +331,8 @@ fn integrate<const FMA: bool>(
     let n_real = records.len();
     let mut ws = Rk4Lanes::default();
     let st = Steps::new(run.h);
-    let (mut next, mut j) = (run.first, 0usize);
+    let mut next = run.first;
+    let mut sampler = Sampler::new(records);
     let t0 = 0.0_f64;
     let mut yl = [0.0; 24];
     let lane_of = |x: &[V; 24], l: usize, out: &mut [f64; 24]| {
@@ -376,8 +359,8 @@ fn integrate<const FMA: bool>(
             let k = k0 + b as u64;
             ws.first_stage::<FMA>(m, e1, &st, y);
             if k == next {
-                record(records, sl, e1, y, &ws.a1, &time(k), j);
-                j += 1;
+                let t = time(k);
+                sampler.take(records, sl, &m.plain(&t), y, &ws.a1, t);
                 next += run.stride;
             }
             ws.finish_step::<FMA>(m, e2, e4, &st, y);
@@ -393,10 +376,11 @@ fn integrate<const FMA: bool>(
                     }
                 }
                 if failed.iter().all(Option::is_some) {
-                    return j;
+                    return sampler.finish(records);
                 }
             }
         }
+        sampler.flush(records);
         k0 += nb as u64;
     }
     for l in 0..n_real {
@@ -409,7 +393,7 @@ fn integrate<const FMA: bool>(
             ));
         }
     }
-    j
+    sampler.finish(records)
 }
 
 /// Per-lane sum (the step times' t + h/2 and t + h).
@@ -418,49 +402,122 @@ fn add(a: V, b: V) -> V {
     std::array::from_fn(|l| a[l] + b[l])
 }
 
-/// Sample `j` of every lane into its record: what the scalar `Record` sink
-/// pushes (`accelerations`, `mesh_state`, the Poincaré state every period, the
-/// progress every `progress::EVERY` samples), from the batch's own state and
-/// the excitation the step already read at this time.
-#[inline(always)]
-fn record(
-    records: &mut [Record],
-    sl: &SampleLanes,
-    e1: &excite::Exc,
-    y: &[V; 24],
-    a1: &[V; 12],
-    t: &V,
+/// The kept samples of a block of steps, held across the lanes until the
+/// block ends and then appended to each lane's record channel by channel (a
+/// channel's values in a row, where storing each value as it came went through
+/// four records' ten channels at every sample).
+/// The bearing statistics are pushed across the lanes at once
+/// ([`BearingLanes`]) when every lane has the same channels.
+struct Sampler {
+    buf: [Sample; BLOCK],
+    times: [V; BLOCK],
+    /// Samples in `buf`.
+    held: usize,
+    /// Samples taken (written or held).
     j: usize,
-) {
-    let s = sl.sample(e1, y, a1);
-    for (l, r) in records.iter_mut().enumerate() {
-        // `sized_record` made room for every sample (a sample past it, which
-        // the grid never produces, is dropped rather than panicking).
-        let put = |c: &mut Vec<f64>, x: f64| {
-            if let Some(v) = c.get_mut(j) {
-                *v = x;
-            }
+    per_period: usize,
+    bearings: Option<BearingLanes>,
+}
+
+impl Sampler {
+    fn new(records: &[Record]) -> Self {
+        // Unused lanes repeat the last real one.
+        let stats: Vec<&crate::bearing::BearingStats> = (0..LANES)
+            .filter_map(|l| records.get(l).or(records.last()).map(|r| &r.bearings))
+            .collect();
+        let blank = Sample {
+            mesh_acceleration: [0.0; LANES],
+            axial_acceleration: [0.0; LANES],
+            delta: [[0.0; LANES]; 2],
+            delta_dot: [[0.0; LANES]; 2],
+            force: [[0.0; LANES]; 2],
+            stiffness: [0.0; LANES],
         };
-        put(&mut r.time_s, t[l]);
-        put(&mut r.mesh_acceleration, s.mesh_acceleration[l]);
-        put(&mut r.axial_acceleration, s.axial_acceleration[l]);
-        for h in 0..2 {
-            put(&mut r.delta[h], s.delta[h][l]);
-            put(&mut r.delta_dot[h], s.delta_dot[h][l]);
-            put(&mut r.force[h], s.force[h][l]);
-        }
-        put(&mut r.stiffness, s.stiffness[l]);
-        if !r.bearings.is_empty() {
-            // The scalar Record's bearing forces, from this lane's state.
-            let yl: [f64; 24] = std::array::from_fn(|i| y[i][l]);
-            r.bearings.push(&yl);
-        }
-        if j % r.samples_per_period == 0 {
-            r.poincare_states.extend(y.iter().map(|x| x[l]));
+        Sampler {
+            buf: [blank; BLOCK],
+            times: [[0.0; LANES]; BLOCK],
+            held: 0,
+            j: 0,
+            per_period: records.first().map_or(1, |r| r.samples_per_period.max(1)),
+            bearings: BearingLanes::new(&stats),
         }
     }
-    if j % crate::progress::EVERY == 0 {
-        crate::progress::set_done(j as u64);
+
+    /// Sample `j` of every lane: what the scalar `Record` sink pushes
+    /// (`accelerations`, `mesh_state`, the bearing forces, the Poincaré state
+    /// every period, the progress every `progress::EVERY` samples), from the
+    /// batch's own state, the stage's accelerations and the unfused k_m at this time.
+    #[inline(always)]
+    fn take(
+        &mut self,
+        records: &mut [Record],
+        sl: &SampleLanes,
+        km_plain: &[V; 2],
+        y: &[V; 24],
+        a1: &[V; 12],
+        t: V,
+    ) {
+        let j = self.j;
+        if let Some(slot) = self.buf.get_mut(self.held) {
+            *slot = sl.sample(km_plain, y, a1);
+            self.times[self.held] = t;
+            self.held += 1;
+        }
+        match &mut self.bearings {
+            Some(b) => b.push(y),
+            None => {
+                for (l, r) in records.iter_mut().enumerate() {
+                    if !r.bearings.is_empty() {
+                        let yl: [f64; 24] = std::array::from_fn(|i| y[i][l]);
+                        r.bearings.push(&yl);
+                    }
+                }
+            }
+        }
+        // The lanes share the samples per period (`grid_signature`).
+        if j % self.per_period == 0 {
+            for (l, r) in records.iter_mut().enumerate() {
+                r.poincare_states.extend(y.iter().map(|x| x[l]));
+            }
+        }
+        if j % crate::progress::EVERY == 0 {
+            crate::progress::set_done(j as u64);
+        }
+        self.j += 1;
+    }
+
+    /// Append the held samples to the records.
+    fn flush(&mut self, records: &mut [Record]) {
+        let (buf, times) = (&self.buf[..self.held], &self.times[..self.held]);
+        #[inline(always)]
+        fn put<T>(c: &mut Vec<f64>, held: &[T], v: impl Fn(&T) -> f64) {
+            for h in held {
+                c.push(v(h));
+            }
+        }
+        for (l, r) in records.iter_mut().enumerate() {
+            put(&mut r.time_s, times, |t| t[l]);
+            put(&mut r.mesh_acceleration, buf, |b| b.mesh_acceleration[l]);
+            put(&mut r.axial_acceleration, buf, |b| b.axial_acceleration[l]);
+            for h in 0..2 {
+                put(&mut r.delta[h], buf, |b| b.delta[h][l]);
+                put(&mut r.delta_dot[h], buf, |b| b.delta_dot[h][l]);
+                put(&mut r.force[h], buf, |b| b.force[h][l]);
+            }
+            put(&mut r.stiffness, buf, |b| b.stiffness[l]);
+        }
+        self.held = 0;
+    }
+
+    /// Flush, and give each lane its bearing statistics; the samples taken.
+    fn finish(mut self, records: &mut [Record]) -> usize {
+        self.flush(records);
+        if let Some(b) = &self.bearings {
+            for (l, r) in records.iter_mut().enumerate() {
+                b.write(l, &mut r.bearings);
+            }
+        }
+        self.j
     }
 }
 

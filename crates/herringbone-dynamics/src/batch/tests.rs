@@ -217,10 +217,61 @@ fn table_pairs_read_the_scalar_table_bit_for_bit() {
                 "lane {l}, step {k}, φ {fr}"
             );
             assert_eq!(
-                bits(fused.km_plain[l]),
+                bits(half.plain(&t, &inv_tm)[l]),
                 bits(want_plain),
                 "lane {l}, step {k}"
             );
         }
     }
+}
+
+/// Whether `cases` push their bearing statistics across the lanes.
+fn across_lanes(cases: &[DynamicsSettings]) -> bool {
+    let up = Upstream::default();
+    let stats: Vec<_> = (0..LANES)
+        .map(|l| {
+            let s = &cases[l.min(cases.len() - 1)];
+            let c = BatchCase {
+                pair: None,
+                up: &up,
+                settings: s,
+            };
+            prepare(l, &c).unwrap().model.bearing_channels()
+        })
+        .collect();
+    BearingLanes::new(&stats.iter().collect::<Vec<_>>()).is_some()
+}
+
+#[test]
+fn bearing_channels_across_lanes_and_per_lane() {
+    // All four lanes with a pinion axial bearing (12 channels each): the
+    // statistics are pushed across the lanes.
+    let fixed = (
+        "kind = \"12dof\"",
+        "kind = \"12dof\"\nfloating_pinion = false",
+    );
+    let axial = "[bearings]\npinion_axial_n_per_m = 2.0e8\n";
+    let all: Vec<_> = [1500.0, 2100.0, 2700.0, 3300.0]
+        .iter()
+        .map(|&r| at_speed(r, &[fixed], axial))
+        .collect();
+    let got = check(&all);
+    let n_channels =
+        |r: &Result<SimulateOutcome>| r.as_ref().unwrap().record.bearings.channels.len();
+    assert!(got.iter().all(|r| n_channels(r) == 12));
+    assert!(across_lanes(&all));
+    // One lane without it (9 channels): the layouts differ, and each lane is
+    // pushed on its own. (A term of k = c = 0 in some lanes only, the other
+    // layout difference, cannot be built: every support but the pinion's axial
+    // one must be stiff for the static equilibrium.)
+    let mixed = vec![
+        at_speed(1500.0, &[fixed], axial),
+        at_speed(2100.0, &[], ""),
+        at_speed(2700.0, &[fixed], axial),
+    ];
+    let got = check(&mixed);
+    assert_eq!(n_channels(&got[1]), 9);
+    assert!(!across_lanes(&mixed) && !across_lanes(&mixed[1..]));
+    // The bench's floating pinion (9 channels) in every lane: across the lanes.
+    assert!(across_lanes(&mixed[1..2]));
 }
