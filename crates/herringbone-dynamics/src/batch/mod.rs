@@ -34,7 +34,7 @@ use crate::sim::{Counters, GearModel, Method, Record};
 use crate::simulate::SimulateOutcome;
 use crate::twelve::Model12;
 use bearings::BearingLanes;
-use excite::{Sample, SampleLanes, V};
+use excite::{SampleLanes, V};
 use herringbone_analysis as an;
 use herringbone_core::{Error, Result};
 use herringbone_geometry::GearPair;
@@ -305,6 +305,10 @@ struct Run {
     stride: u64,
 }
 
+/// The channels of a record's samples: t, the mesh and axial accelerations,
+/// Δ, Δ̇ and W of each half, and k_m.
+const CHANNELS: usize = 10;
+
 /// Steps whose excitations are computed together before they are integrated
 /// (a divisor of the 64 between finiteness checks).
 const BLOCK: usize = 16;
@@ -409,9 +413,10 @@ fn add(a: V, b: V) -> V {
 /// The bearing statistics are pushed across the lanes at once
 /// ([`BearingLanes`]) when every lane has the same channels.
 struct Sampler {
-    buf: [Sample; BLOCK],
-    times: [V; BLOCK],
-    /// Samples in `buf`.
+    /// The held samples per lane and channel ([`CHANNELS`]), each channel's
+    /// values in a row, so that a flush appends them as one slice.
+    stage: [[[f64; BLOCK]; CHANNELS]; LANES],
+    /// Samples in `stage`.
     held: usize,
     /// Samples taken (written or held).
     j: usize,
@@ -425,17 +430,8 @@ impl Sampler {
         let stats: Vec<&crate::bearing::BearingStats> = (0..LANES)
             .filter_map(|l| records.get(l).or(records.last()).map(|r| &r.bearings))
             .collect();
-        let blank = Sample {
-            mesh_acceleration: [0.0; LANES],
-            axial_acceleration: [0.0; LANES],
-            delta: [[0.0; LANES]; 2],
-            delta_dot: [[0.0; LANES]; 2],
-            force: [[0.0; LANES]; 2],
-            stiffness: [0.0; LANES],
-        };
         Sampler {
-            buf: [blank; BLOCK],
-            times: [[0.0; LANES]; BLOCK],
+            stage: [[[0.0; BLOCK]; CHANNELS]; LANES],
             held: 0,
             j: 0,
             per_period: records.first().map_or(1, |r| r.samples_per_period.max(1)),
@@ -458,9 +454,26 @@ impl Sampler {
         t: V,
     ) {
         let j = self.j;
-        if let Some(slot) = self.buf.get_mut(self.held) {
-            *slot = sl.sample(km_plain, y, a1);
-            self.times[self.held] = t;
+        if self.held < BLOCK {
+            let s = sl.sample(km_plain, y, a1);
+            let b = self.held;
+            for (l, st) in self.stage.iter_mut().enumerate() {
+                let v = [
+                    t[l],
+                    s.mesh_acceleration[l],
+                    s.axial_acceleration[l],
+                    s.delta[0][l],
+                    s.delta_dot[0][l],
+                    s.force[0][l],
+                    s.delta[1][l],
+                    s.delta_dot[1][l],
+                    s.force[1][l],
+                    s.stiffness[l],
+                ];
+                for (c, x) in st.iter_mut().zip(v) {
+                    c[b] = x;
+                }
+            }
             self.held += 1;
         }
         match &mut self.bearings {
@@ -488,23 +501,19 @@ impl Sampler {
 
     /// Append the held samples to the records.
     fn flush(&mut self, records: &mut [Record]) {
-        let (buf, times) = (&self.buf[..self.held], &self.times[..self.held]);
-        #[inline(always)]
-        fn put<T>(c: &mut Vec<f64>, held: &[T], v: impl Fn(&T) -> f64) {
-            for h in held {
-                c.push(v(h));
-            }
-        }
-        for (l, r) in records.iter_mut().enumerate() {
-            put(&mut r.time_s, times, |t| t[l]);
-            put(&mut r.mesh_acceleration, buf, |b| b.mesh_acceleration[l]);
-            put(&mut r.axial_acceleration, buf, |b| b.axial_acceleration[l]);
-            for h in 0..2 {
-                put(&mut r.delta[h], buf, |b| b.delta[h][l]);
-                put(&mut r.delta_dot[h], buf, |b| b.delta_dot[h][l]);
-                put(&mut r.force[h], buf, |b| b.force[h][l]);
-            }
-            put(&mut r.stiffness, buf, |b| b.stiffness[l]);
+        let n = self.held;
+        for (r, st) in records.iter_mut().zip(&self.stage) {
+            let [t, am, az, d0, dd0, f0, d1, dd1, f1, k] = st;
+            r.time_s.extend_from_slice(&t[..n]);
+            r.mesh_acceleration.extend_from_slice(&am[..n]);
+            r.axial_acceleration.extend_from_slice(&az[..n]);
+            r.delta[0].extend_from_slice(&d0[..n]);
+            r.delta_dot[0].extend_from_slice(&dd0[..n]);
+            r.force[0].extend_from_slice(&f0[..n]);
+            r.delta[1].extend_from_slice(&d1[..n]);
+            r.delta_dot[1].extend_from_slice(&dd1[..n]);
+            r.force[1].extend_from_slice(&f1[..n]);
+            r.stiffness.extend_from_slice(&k[..n]);
         }
         self.held = 0;
     }
