@@ -148,3 +148,169 @@ fn pinion_runout_moves_the_gaps_by_its_projections() {
         assert!((a0.min_back_gap - back - a1.min_back_gap).abs() < 1e-15);
     }
 }
+
+/// The first contact episode of a start-up run: its start time, peak total normal
+/// force, impulse ∫F dt, and the largest normal force of each half in it.
+struct FirstImpact {
+    start: f64,
+    peak: f64,
+    impulse: f64,
+    half_max: [f64; 2],
+}
+
+/// Integrate `model` to `cfg.end_time` at `cfg.output_steps` outputs and return its
+/// first contact episode (the outputs with a positive total normal force).
+fn first_impact(mut su: herringbone_multibody::Setup, cfg: &MultibodyConfig) -> FirstImpact {
+    use herringbone_ode::OdeSystem;
+    let n = su.model.dim();
+    let dt = cfg.end_time / cfg.output_steps as f64;
+    let t_out: Vec<f64> = (0..=cfg.output_steps).map(|i| i as f64 * dt).collect();
+    let mut bdf = herringbone_ode::bdf::Bdf::new(n, su.options.clone()).unwrap();
+    let y0 = su.model.initial_state();
+    let mut states = Vec::new();
+    bdf.integrate(&mut su.model, 0.0, &y0, &t_out, |_, y| {
+        states.extend_from_slice(y);
+        Ok(())
+    })
+    .unwrap();
+    let mut out = FirstImpact {
+        start: f64::NAN,
+        peak: 0.0,
+        impulse: 0.0,
+        half_max: [0.0; 2],
+    };
+    for (i, y) in states.chunks(n).enumerate() {
+        let mut det = [Default::default(); 2];
+        su.model.contact_forces(t_out[i], y, Some(&mut det));
+        let halves = [det[0].normal, det[1].normal];
+        let total = halves[0] + halves[1];
+        if total > 0.0 {
+            if out.start.is_nan() {
+                out.start = t_out[i];
+            }
+            out.peak = out.peak.max(total);
+            out.impulse += total * dt;
+            for (m, f) in out.half_max.iter_mut().zip(halves) {
+                *m = m.max(f);
+            }
+        } else if !out.start.is_nan() {
+            break;
+        }
+    }
+    out
+}
+
+/// Why deviations lower the start-up peak of the light-load paper-002 start-up (a
+/// physical effect, docs/validation.md "Deviations in the multibody start-up"):
+/// every pinion drive flank of the left half stands out by e = 10 µm, and the gear
+/// starts e further from the drive flanks, so the left half meets at the ideal
+/// run's time and approach speed. The impact's approach (~3 µm) is smaller than e,
+/// so the right half never touches: the same momentum is exchanged (impulse within
+/// 10 %) through half the contact stiffness, which spreads it over a longer
+/// contact at a lower peak — for F = k δ^1.5 the peak of an impact at speed v is
+/// F_max = k^(2/5) (5 m v² / 4)^(3/5), so half the stiffness gives 2^(−2/5) = 0.76.
+#[test]
+fn one_half_standing_out_takes_the_first_impact_alone_at_a_lower_peak() {
+    // 6 ms cover the first impact (at 4.3 ms); 5 µs outputs resolve its ~0.15 ms.
+    let (pair, cfg) = inputs(0.006, 1200);
+    let (z1, z2) = (pair.pinion.teeth as usize, pair.gear.teeth as usize);
+    let ideal = setup_with(&pair, &cfg, None).unwrap();
+    let jbt = ideal.transverse_backlash;
+    let e = 10e-6;
+    let mut cfg_dev = cfg.clone();
+    cfg_dev.initial_backlash_fraction = cfg.initial_backlash_fraction + e / jbt;
+    let mut dev = setup_with(&pair, &cfg_dev, None).unwrap();
+    let out = FlankCoefficients {
+        offset: e,
+        ..Default::default()
+    };
+    let zero = FlankCoefficients::default();
+    dev.model
+        .contact
+        .set_deviations(Some(MeshDeviations::from_coefficients(
+            [
+                [vec![out; z1], vec![zero; z2]],
+                [vec![zero; z1], vec![zero; z2]],
+            ],
+            [Default::default(); 2],
+            0.0,
+        )));
+    let a = first_impact(ideal, &cfg);
+    let b = first_impact(dev, &cfg_dev);
+    eprintln!(
+        "first impact at {:.5} / {:.5} s: peak {:.1} / {:.1} N, impulse {:.5} / {:.5} N s, halves {:?} / {:?}",
+        a.start, b.start, a.peak, b.peak, a.impulse, b.impulse, a.half_max, b.half_max
+    );
+    // Same start: the left half's gap is the ideal one, the kinematics before contact alike.
+    assert!(
+        (a.start - b.start).abs() < 1e-9,
+        "{} vs {}",
+        a.start,
+        b.start
+    );
+    assert!(
+        a.half_max[1] > 0.4 * a.peak,
+        "ideal halves share: {:?}",
+        a.half_max
+    );
+    assert_eq!(b.half_max[1], 0.0, "the right half stays open");
+    // 10 %: the restitution of the lightly damped IMPACT differs a little with the
+    // contact's duration; the momentum exchange is set by the approach speed.
+    assert!(
+        (b.impulse - a.impulse).abs() < 0.1 * a.impulse,
+        "impulse {} vs {}",
+        b.impulse,
+        a.impulse
+    );
+    // 0.76 ± 0.1: the 2^(−2/5) of the closed form, with the pairs entering and
+    // leaving during the impact and the 5 µs sampling of the peak.
+    let ratio = b.peak / a.peak;
+    assert!(
+        (ratio - 0.758).abs() < 0.1,
+        "peak {} vs {} ({ratio})",
+        b.peak,
+        a.peak
+    );
+}
+
+/// The start-up peak moves continuously with the deviations' size: grade-6 deviations
+/// (seed 1) scaled to a thousandth (flank offsets ≲ 0.03 µm, ~1 % of the ~3 µm
+/// impact approach) leave the peak of the first 40 ms (the ramps and the impacts)
+/// within 3 % of the ideal teeth's 1212 N, where the full deviations give 592 N
+/// (a jump would mean a deviation shifting the contact by more than its size).
+#[test]
+fn tiny_deviations_leave_the_start_up_peak_near_the_ideal() {
+    let (pair, cfg) = inputs(0.04, 800);
+    let path = format!(
+        "{}/../../examples/paper002_startup_backlash_0.1.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let text = std::fs::read_to_string(path).unwrap() + "\n[deviations]\ngrade = 6\nseed = 1\n";
+    let doc = herringbone_core::Doc::parse(&text, "test.toml").unwrap();
+    let mut dev = herringbone_geometry::deviation::case::resolve_doc(&doc, Some(&pair))
+        .unwrap()
+        .unwrap()
+        .deviations;
+    let scale = 1e-3;
+    for g in [&mut dev.pinion, &mut dev.gear] {
+        for t in g.halves.iter_mut().flatten() {
+            t.f_pt *= scale;
+            t.f_ha *= scale;
+            t.f_fa *= scale;
+            t.f_hb *= scale;
+        }
+        g.runout.eccentricity *= scale;
+    }
+    let ideal = simulate(&pair, &cfg, |_, _| {}).unwrap();
+    let with = simulate_with(&pair, &cfg, Some(&dev), |_, _| {}).unwrap();
+    let (a, b) = (
+        ideal.summary.startup_peak_mesh_force_n,
+        with.summary.startup_peak_mesh_force_n,
+    );
+    eprintln!("start-up peak ideal {a:.1} N, grade 6 x 1e-3 {b:.1} N");
+    assert!(b != a, "the deviations must reach the contact");
+    // 3 %: the ~10 impacts of the start-up amplify any change of the first one; the
+    // ideal run's own impacts 13–18 ms differ by 5–10 % (1212 / 1150 / 1096 N), so
+    // the peak may move to a neighbouring impact (measured: −0.8 %).
+    assert!((b - a).abs() < 0.03 * a, "peak {b} vs ideal {a}");
+}
