@@ -20,7 +20,7 @@
 //! with p the flank positions (running sum of f_pt minus its mean) — the same
 //! expression the LTCA window evaluates per pair.
 //!
-//! **Tooth numbers.** Mesh.rs numbers the pinion teeth geometrically, k counter-
+//! **Tooth numbers.** mesh/forces.rs numbers the pinion teeth geometrically, k counter-
 //! clockwise from the tooth centred on the centre line at θ₁ = 0, and finds the
 //! tooth whose flank crosses the line of action at ξ_k = (u + k) p_bt from the
 //! unreduced angle (u = r_b1 (ψ₁ + α_w)/p_bt, ψ₁ the flank's polar angle). Teeth

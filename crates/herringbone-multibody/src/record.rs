@@ -26,7 +26,7 @@ pub fn collect(
     let alpha_w = ((rb1 + rb2) / model.contact.geom.center_distance)
         .min(1.0)
         .acos();
-    // Drive-flank line of action (gap rate n · (v_gear − v_pinion), see mesh.rs).
+    // Drive-flank line of action (gap rate n · (v_gear − v_pinion), see mesh/forces.rs).
     let line_of_action = [alpha_w.sin(), alpha_w.cos()];
     for (i, &t) in t_out.iter().enumerate() {
         let y = &states[i * n..(i + 1) * n];
