@@ -133,7 +133,7 @@ impl MeshDeviations {
         ))
     }
 
-    /// From the coefficients themselves ([half][pinion, gear][tooth]).
+    /// From the coefficients themselves (`[half][pinion, gear][tooth]`).
     pub fn from_coefficients(
         teeth: [[Vec<FlankCoefficients>; 2]; 2],
         runout: [Runout; 2],
