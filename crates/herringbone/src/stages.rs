@@ -95,7 +95,9 @@ pub fn multibody_deviation_assumption(
          convention) subtracted from its gap, penetration cos beta_b times it; teeth \
          numbered in the order they enter, tooth 0 with tooth 0 at t = 0; back flanks \
          take the runout only (the data are per working flank); force direction and \
-         lever arms of the ideal flank",
+         lever arms of the ideal flank; the gear starts at the ideal teeth's tooth phase \
+         (multibody.initial_backlash_fraction of the ideal backlash), so the first pairs' \
+         drive gap at t = 0 is that less their material (series drive_gap_um at t = 0)",
     ))
 }
 
