@@ -10,6 +10,7 @@
 //! the construction of ../shared/bench/make_params.py), scaled to a mean and a
 //! fluctuation.
 
+use crate::half_sine::half_wave_sin;
 use herringbone_core::{check, Error, Result};
 
 /// A periodic function of the mesh phase, sampled at φ_j = j/n and read by linear
@@ -466,6 +467,16 @@ impl Pulse {
         }
     }
 
+    /// (width fraction, peak, π/w) of a half-sine pulse, and of no pulse
+    /// (0, 0, 0: no φ ≥ 0 is inside); `None` for a force table.
+    pub(crate) fn half_sine(&self) -> Option<(f64, f64, f64)> {
+        match self.kind {
+            PulseKind::HalfSine => Some((self.wfrac, self.peak, self.pi_over_w)),
+            PulseKind::None => Some((0.0, 0.0, 0.0)),
+            PulseKind::Table => None,
+        }
+    }
+
     /// True for a force table (a whole-period one: overlapping pulses).
     pub(crate) fn is_table(&self) -> bool {
         self.kind == PulseKind::Table
@@ -501,7 +512,7 @@ impl Pulse {
     pub(crate) fn at(&self, fr: f64) -> f64 {
         if fr < self.wfrac {
             match self.kind {
-                PulseKind::HalfSine => self.peak * (self.pi_over_w * fr).sin(),
+                PulseKind::HalfSine => self.peak * half_wave_sin(self.pi_over_w * fr),
                 PulseKind::Table => {
                     let x = fr * self.scale;
                     let i = (x as i32).clamp(0, self.last);

@@ -27,6 +27,7 @@ pub mod batch;
 pub mod bearing;
 pub mod cycle_pulse;
 pub mod excitation;
+mod half_sine;
 pub mod long;
 pub mod lumped_modal;
 pub mod modal;

@@ -22,6 +22,20 @@
 //!   differ by O(1/N) for the N ≈ 2 500–9 000 steady samples, so these are compared
 //!   at relative 1e-3 (the largest change over the examples is 4.2e-4); peak
 //!   frequencies are unchanged (docs/validation.md, "One spectrum").
+//!
+//! Regenerated, with the reason: the eight 12-DOF and 6-DOF `*__simulate` files
+//! (bench_12dof_lumped, paper000_contact_ratio_{272,330,407,study},
+//! paper000_marine_17x44, paper001_31x102, paper001_stiffness_hub) were written
+//! anew by this tree's `herringbone simulate --json` when the mesh-in pulse's
+//! sine became `half_sine::half_wave_sin` (≤ 2 ulp from libm's `sin`, computed
+//! across the SIMD batch's lanes). That last-bit change of the excitation moved
+//! the adaptive DP54 runs onto other step sequences (0.04–0.7 % more or fewer
+//! steps), and with them every result by the integration's own accuracy: at most
+//! 4.8e-4 relative (a 5th mesh harmonic), typically 1e-5–2e-4, while the orbit
+//! statistics that measure non-periodicity (`cycle_to_cycle_change`,
+//! `orbit.return_distances`) moved by up to 50 % of their small values. Those are
+//! the numbers' reproducibility under a perturbation at rounding level, recorded
+//! in docs/validation.md ("Reproducibility of the lumped runs").
 
 use herringbone::{run, Analysis, Case, Inputs};
 use serde_json::Value;

@@ -15,9 +15,9 @@
 //! trunc and `vmaxpd`/`vminpd` for the clamp, 2 or 4 lanes per instruction; the
 //! clamp is done in floating point, the same integer as the scalar
 //! `(x as i32).clamp(0, n − 1)` for every φ ≥ 0); only the two table loads per
-//! lane and the pulse of a lane inside it (a `sin`, which must be libm's to stay
-//! bitwise) remain per lane, and the pulse is skipped at once when no lane is
-//! inside it (most of the period).
+//! lane remain per lane. The half-sine pulse is computed across the lanes too
+//! (both paths take [`crate::half_sine`]'s sin, not libm's call), a force-table
+//! pulse per lane, and the pulse is skipped at once when no lane is inside it.
 //!
 //! The record needs k_m unfused (the scalar `mesh_state` reads the table without
 //! FMA): a sample reads the table again for it ([`HalfLanes::plain`]), so the
@@ -25,6 +25,7 @@
 
 use super::LANES;
 use crate::excitation::{PhaseTable, Pulse};
+use crate::half_sine::half_wave_sin;
 use crate::twelve::Params12;
 
 /// One value per lane.
@@ -63,6 +64,9 @@ pub(crate) struct HalfLanes {
     /// The pulse width per lane as a phase fraction (0 without a pulse: no
     /// φ ≥ 0 is inside).
     wfrac: V,
+    /// (width fraction, peak, π/w) per lane when every lane's pulse is a half
+    /// sine (or none): F_s is then computed across the lanes.
+    sine: Option<[V; 3]>,
     /// Offset of this half's phase in periods (`None`: the left half's phase,
     /// without the addition).
     stagger: Option<V>,
@@ -79,6 +83,16 @@ impl HalfLanes {
             tables: std::array::from_fn(|l| Table::of(&tables[l])),
             nf,
             lastf,
+            sine: (0..LANES)
+                .map(|l| pulses[l].half_sine())
+                .collect::<Option<Vec<_>>>()
+                .map(|p| {
+                    [
+                        std::array::from_fn(|l| p[l].0),
+                        std::array::from_fn(|l| p[l].1),
+                        std::array::from_fn(|l| p[l].2),
+                    ]
+                }),
             pulses: std::array::from_fn(|l| pulses[l].clone()),
             wfrac,
             stagger,
@@ -155,8 +169,19 @@ impl HalfLanes {
         }
         let mut fs = [0.0; LANES];
         if inside {
-            for l in 0..LANES {
-                fs[l] = self.pulses[l].at(fr[l]);
+            match &self.sine {
+                // The scalar `Pulse::at` of a half sine, across the lanes.
+                Some([w, peak, pi_w]) => {
+                    for l in 0..LANES {
+                        let v = peak[l] * half_wave_sin(pi_w[l] * fr[l]);
+                        fs[l] = if fr[l] < w[l] { v } else { 0.0 };
+                    }
+                }
+                None => {
+                    for l in 0..LANES {
+                        fs[l] = self.pulses[l].at(fr[l]);
+                    }
+                }
             }
         }
         Half { km, fs }
