@@ -454,6 +454,9 @@ impl Sampler {
         t: V,
     ) {
         let j = self.j;
+        // A block of BLOCK steps holds at most BLOCK samples (one per step at
+        // most), and `integrate` flushes after every block: the test only keeps
+        // an index the grid never produces from panicking.
         if self.held < BLOCK {
             let s = sl.sample(km_plain, y, a1);
             let b = self.held;
