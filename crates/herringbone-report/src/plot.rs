@@ -40,6 +40,19 @@ pub enum Legend {
     Outside,
 }
 
+/// Where [`LinePlot::draw_on`] puts the legend.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Spot {
+    /// In the column right of the plot area.
+    Column,
+    /// In the corner covering least data (the caller moves it to the column
+    /// when that corner covers data).
+    Corner,
+    /// In the plot area where it covers least data: a panel too narrow for a
+    /// column.
+    Anywhere,
+}
+
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Kind {
     Line,
@@ -69,6 +82,7 @@ pub struct LinePlot {
     height: u32,
     style_offset: usize,
     full_resolution: bool,
+    legend_only: bool,
 }
 
 fn plot_err(e: impl std::fmt::Display) -> Error {
@@ -117,6 +131,7 @@ impl LinePlot {
             height: 560,
             style_offset: 0,
             full_resolution: false,
+            legend_only: false,
         }
     }
 
@@ -172,6 +187,14 @@ impl LinePlot {
     /// figure that will be zoomed, and to check the decimation against).
     pub fn full_resolution(&mut self) -> &mut Self {
         self.full_resolution = true;
+        self
+    }
+
+    /// Draw only the title and the legend of the series, no axes, ticks or
+    /// frame: the key panel of a [`Grid`] whose panels share one set of styles
+    /// (the series may be empty).
+    pub fn legend_only(&mut self) -> &mut Self {
+        self.legend_only = true;
         self
     }
 
@@ -270,6 +293,9 @@ impl LinePlot {
 
     /// Whether this plot, drawn on `size` pixels, needs its legend outside.
     fn legend_goes_outside(&self, size: (u32, u32)) -> Result<bool> {
+        if self.legend_only {
+            return Ok(false);
+        }
         Ok(self.legend == Legend::Outside
             || (self.legend_column_fits(size.0) && self.render(size, false)?.1))
     }
@@ -316,6 +342,22 @@ impl LinePlot {
         use crate::plot_draw as d;
         let named = self.named();
         let (w, h) = area.dim_in_pixel();
+        if self.legend_only {
+            let area = area
+                .margin(12, 12, 12, 12)
+                .titled(&self.title, ("sans-serif", if h < 400 { 16 } else { 20 }))
+                .map_err(plot_err)?;
+            let (x, y) = area.get_base_pixel();
+            // Left edge where the other panels' plot areas begin (past the y labels).
+            d::legend_box(extra, &named, (x as f64 + 66.0, y as f64 + 8.0));
+            return Ok(false);
+        }
+        let spot = match (outside, self.legend_column_fits(w)) {
+            (true, _) => Spot::Column,
+            (false, true) => Spot::Corner,
+            // No column to fall back on: anywhere free of data will do.
+            (false, false) => Spot::Anywhere,
+        };
         // The column: the box, a gap of 12 px to the plot area and 4 px to the edge.
         let legend_w = if outside && !named.is_empty() {
             self.legend_column_w().min(0.5 * w as f64).round()
@@ -372,7 +414,7 @@ impl LinePlot {
                 (x0, x1),
                 (y0, y1),
                 &rows,
-                outside,
+                spot,
             )
         } else {
             let mut chart = builder
@@ -393,7 +435,7 @@ impl LinePlot {
                 (x0, x1),
                 (y0, y1),
                 &rows,
-                outside,
+                spot,
             )
         };
         Ok(covers)
@@ -408,7 +450,7 @@ impl LinePlot {
         (x0, x1): (f64, f64),
         (y0, y1): (f64, f64),
         rows: &[usize],
-        outside: bool,
+        spot: Spot,
     ) -> bool {
         use crate::plot_draw as d;
         let (left, top) = to_px((x0, y1));
@@ -428,12 +470,12 @@ impl LinePlot {
                 Kind::Points => d::dots(extra, &px, &style),
             }
             // The legend keeps off the data: a line counts along its segments (a
-            // mode shape of 14 stations crosses a box between its vertices).
-            let covered = match s.kind {
-                Kind::Line => d::trace(&px, 6.0),
-                Kind::Points => px,
-            };
-            occupied.extend(covered.iter().step_by((covered.len() / 2000).max(1)));
+            // mode shape of 14 stations crosses a box between its vertices), at
+            // the occupancy's cell size so a flat line leaves no gap.
+            match s.kind {
+                Kind::Line => occupied.extend(d::trace(&px, 2.0)),
+                Kind::Points => occupied.extend(px),
+            }
         }
         let grey = "#787878";
         for (k, (x, label)) in self.markers.iter().enumerate() {
@@ -456,7 +498,7 @@ impl LinePlot {
         if named.is_empty() {
             return false;
         }
-        if outside {
+        if spot == Spot::Column {
             d::legend_box(extra, &named, (right as f64 + 12.0, top as f64));
             return false;
         }
@@ -470,6 +512,7 @@ impl LinePlot {
             (left as f64, top as f64 + band, right as f64, bottom as f64),
             self.legend,
             &occupied,
+            spot == Spot::Anywhere,
         );
         d::legend_box(extra, &named, at);
         covered > 0

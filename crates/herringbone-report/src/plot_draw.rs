@@ -2,7 +2,8 @@
 //! coordinates, after plotters has drawn the frame: series in distinct colour and
 //! dash styles (so identical curves stay visible), marker labels placed in rows
 //! so none overlaps another, a legend put in a corner free of data (or, when
-//! every corner holds data, in a column right of the plot area),
+//! every corner holds data, in a column right of the plot area; in a panel too
+//! narrow for the column, in the free place nearest the corner),
 //! and tick labels scaled by a power of ten named in the axis label (never
 //! "2510000000.0").
 
@@ -253,14 +254,84 @@ pub fn legend_size(entries: &[(Style, &str, bool)]) -> (f64, f64) {
 const LEGEND_PAD: f64 = 5.0;
 const LEGEND_SAMPLE: f64 = 26.0;
 
+/// Data pixels of a plot area binned into cells of [`CELL`] px, with a
+/// summed-area table, so the data under any box is counted in O(1) and a legend
+/// can be tried at every position of a small panel.
+pub struct Occupancy {
+    left: f64,
+    top: f64,
+    nx: usize,
+    ny: usize,
+    /// `sum[j * (nx + 1) + i]`: occupied cells with column < i and row < j.
+    sum: Vec<u32>,
+}
+
+/// Cell size (px) of [`Occupancy`]: finer than a legend entry row (14 px), and
+/// a line traced at 2 px marks every cell it runs through.
+const CELL: f64 = 2.0;
+
+impl Occupancy {
+    /// The cells of `area` (left, top, right, bottom) holding any of `points`.
+    pub fn new((l, t, r, b): (f64, f64, f64, f64), points: &[(f64, f64)]) -> Self {
+        let nx = ((r - l) / CELL).ceil().clamp(1.0, 1e4) as usize;
+        let ny = ((b - t) / CELL).ceil().clamp(1.0, 1e4) as usize;
+        let mut cells = vec![0u32; nx * ny];
+        for &(x, y) in points {
+            let (i, j) = (((x - l) / CELL).floor(), ((y - t) / CELL).floor());
+            if i >= 0.0 && j >= 0.0 && (i as usize) < nx && (j as usize) < ny {
+                cells[j as usize * nx + i as usize] = 1;
+            }
+        }
+        let mut sum = vec![0u32; (nx + 1) * (ny + 1)];
+        for j in 0..ny {
+            let mut row = 0;
+            for i in 0..nx {
+                row += cells[j * nx + i];
+                sum[(j + 1) * (nx + 1) + i + 1] = sum[j * (nx + 1) + i + 1] + row;
+            }
+        }
+        Occupancy {
+            left: l,
+            top: t,
+            nx,
+            ny,
+            sum,
+        }
+    }
+
+    /// Occupied cells touched by the box with top-left `(x, y)` and size `(w, h)`.
+    pub fn count(&self, (x, y): (f64, f64), (w, h): (f64, f64)) -> usize {
+        let idx = |v: f64, n: usize| (v / CELL).clamp(0.0, n as f64);
+        let (i0, i1) = (
+            idx(x - self.left, self.nx).floor() as usize,
+            idx(x + w - self.left, self.nx).ceil() as usize,
+        );
+        let (j0, j1) = (
+            idx(y - self.top, self.ny).floor() as usize,
+            idx(y + h - self.top, self.ny).ceil() as usize,
+        );
+        let s = |i: usize, j: usize| self.sum[j * (self.nx + 1) + i] as i64;
+        (s(i1, j1) - s(i0, j1) - s(i1, j0) + s(i0, j0)).max(0) as usize
+    }
+}
+
+/// Clear space (px) kept between a legend placed by the scan and the data: a
+/// box touching a line reads as covering it.
+const CLEARANCE: f64 = 4.0;
+
 /// Top-left corner of the legend box of size `(w, h)` in the corner of `area`
 /// (left, top, right, bottom) with the fewest of the `occupied` data pixels under
-/// it, the requested corner first; and how many it covers there (0: a free corner).
+/// it, the requested corner first; and how many data cells it covers there (0: a
+/// free corner). With `scan` (a panel too narrow for a legend column) and every
+/// corner covered, the box is tried at every 4 px of the area and goes to the
+/// free place nearest the requested corner (the gap between two curves), or,
+/// with none free, to the place covering least.
 pub fn legend_place(
     (w, h): (f64, f64),
     area: (f64, f64, f64, f64),
     wanted: Legend,
     occupied: &[(f64, f64)],
+    scan: bool,
 ) -> ((f64, f64), usize) {
     let (l, t, r, b) = area;
     let corner = |c: Legend| -> (f64, f64) {
@@ -272,12 +343,8 @@ pub fn legend_place(
             Legend::MiddleRight => (r - w - 8.0, 0.5 * (t + b - h)),
         }
     };
-    let covered = |(x, y): (f64, f64)| {
-        occupied
-            .iter()
-            .filter(|p| p.0 >= x && p.0 <= x + w && p.1 >= y && p.1 <= y + h)
-            .count()
-    };
+    let occ = Occupancy::new(area, occupied);
+    let covered = |p: (f64, f64)| occ.count(p, (w, h));
     let mut best = corner(wanted);
     let mut least = covered(best);
     for c in [
@@ -293,7 +360,27 @@ pub fn legend_place(
             (best, least) = (p, n);
         }
     }
-    (best, least)
+    if least == 0 || !scan {
+        return (best, least);
+    }
+    let home = corner(wanted);
+    let c = CLEARANCE;
+    let mut key = (usize::MAX, f64::INFINITY);
+    let mut y = t + 8.0;
+    while y + h + 8.0 <= b {
+        let mut x = l + 8.0;
+        while x + w + 8.0 <= r {
+            let n = occ.count((x - c, y - c), (w + 2.0 * c, h + 2.0 * c));
+            let d = (x - home.0).hypot(y - home.1);
+            if n < key.0 || (n == key.0 && d < key.1) {
+                key = (n, d);
+                best = (x, y);
+            }
+            x += 4.0;
+        }
+        y += 4.0;
+    }
+    (best, covered(best))
 }
 
 /// The legend box with its top-left corner at `(x, y)`; an entry whose series is

@@ -215,3 +215,105 @@ fn heatmap_checks_shape_and_renders() {
     let bad = Heatmap::new("p", "x", "y", 3, 3, (0.0, 3.0), (0.0, 1.0), vec![0.0; 4]);
     assert!(bad.to_svg().is_err());
 }
+
+#[test]
+fn a_panel_too_narrow_for_a_legend_column_puts_its_legend_between_the_curves() {
+    // The start-up report's axial panel (backlash 0): the halves' forces ramp to
+    // ±40 N and their resultant stays on 0, so every corner and the middle of the
+    // right edge hold data; a 450-px panel has no room for a legend column. The
+    // box must sit in a gap between the curves, off every line.
+    let t: Vec<f64> = (0..=2000).map(|i| i as f64 * 0.5 / 2000.0).collect();
+    let ramp = |t: f64| 40.0 * (t / 0.04).min(1.0) + 2.0 * (900.0 * t).sin();
+    let right: Vec<f64> = t.iter().map(|&t| ramp(t)).collect();
+    let left: Vec<f64> = t.iter().map(|&t| -ramp(t)).collect();
+    let mut p = LinePlot::new("axial", "time (s)", "force (N)");
+    p.line("left half", &t, &left)
+        .line("right half", &t, &right)
+        .line("resultant", &t, &vec![0.0; t.len()]);
+    let mut g = Grid::new("Mesh force components on the gear", 3);
+    g.panel(p);
+    let svg = g.to_svg().unwrap();
+    let ((bx, by, bw, bh), lines) = legend_and_data(&svg);
+    assert_eq!(lines.len(), 3, "{svg}");
+    for pts in &lines {
+        for q in crate::plot_draw::trace(pts, 1.0) {
+            let hit = q.0 >= bx && q.0 <= bx + bw && q.1 >= by && q.1 <= by + bh;
+            assert!(
+                !hit,
+                "data at {q:?} under the legend ({bx}, {by}, {bw}, {bh})"
+            );
+        }
+    }
+    // Inside the 450-px panel, not in a column beyond it.
+    assert!(bx + bw <= 450.0, "legend off the panel: {bx} + {bw}");
+    assert!(crate::textbox::overlaps(&svg).is_empty());
+}
+
+#[test]
+fn occupancy_counts_the_cells_under_a_box() {
+    let occ = crate::plot_draw::Occupancy::new(
+        (10.0, 20.0, 110.0, 120.0),
+        &[(15.0, 25.0), (15.5, 25.5), (100.0, 100.0), (500.0, 500.0)],
+    );
+    // The first two points share a 2-px cell; the last lies outside the area.
+    assert_eq!(occ.count((10.0, 20.0), (100.0, 100.0)), 2);
+    assert_eq!(occ.count((10.0, 20.0), (20.0, 20.0)), 1);
+    assert_eq!(occ.count((30.0, 30.0), (20.0, 20.0)), 0);
+}
+
+/// Every `<text>` of an SVG: its x (px) and its content.
+fn texts(svg: &str) -> Vec<(f64, String)> {
+    svg.split("<text")
+        .skip(1)
+        .filter_map(|t| {
+            let x = t.split(" x=\"").nth(1)?.split('"').next()?.parse().ok()?;
+            let body = t.split_once('>')?.1.split("</text>").next()?;
+            Some((x, body.trim().to_string()))
+        })
+        .collect()
+}
+
+#[test]
+fn a_legend_only_panel_draws_its_title_and_legend_and_no_axes() {
+    // The tolerance study's key panel: its series are empty, so axes would be
+    // the placeholder 0–1 range (ticks 0.0 … 1.0, a frame and a mesh).
+    let k: Vec<f64> = (1..=20).map(|i| i as f64).collect();
+    let mut data = LinePlot::new("rms", "samples K", "rms (m/s²)");
+    data.line("", &k, &k).line("", &k, &k);
+    let mut key = LinePlot::new("line styles of every panel", "", "");
+    key.line("mean", &[], &[]).line("P50", &[], &[]);
+    key.legend_only();
+    let mut g = Grid::new("convergence", 2);
+    g.panel(data).panel(key);
+    let svg = g.to_svg().unwrap();
+    // Right column (x ≥ 450): the key's title and entries, nothing else (the
+    // grid's title is centred on the whole width, so at 450).
+    let right: Vec<String> = texts(&svg)
+        .into_iter()
+        .filter(|(x, t)| *x >= 450.0 && t != "convergence")
+        .map(|(_, t)| t)
+        .collect();
+    assert_eq!(
+        right,
+        ["line styles of every panel", "mean", "P50"],
+        "{svg}"
+    );
+    // No frame or mesh lines there either: every line right of 450 px is one
+    // of the legend's two samples.
+    let lines_right = svg
+        .lines()
+        .filter(|l| l.starts_with("<polyline") || l.starts_with("<line"))
+        .filter(|l| {
+            let first_x = l
+                .split(" points=\"")
+                .nth(1)
+                .or_else(|| l.split(" x1=\"").nth(1))
+                .and_then(|p| p.split([',', '"']).next())
+                .and_then(|x| x.parse::<f64>().ok())
+                .unwrap_or(0.0);
+            first_x >= 450.0
+        })
+        .count();
+    assert_eq!(lines_right, 2, "{svg}");
+    assert!(crate::textbox::overlaps(&svg).is_empty());
+}

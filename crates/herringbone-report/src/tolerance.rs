@@ -260,7 +260,7 @@ pub fn convergence_svg(s: &ToleranceSummary) -> Result<String> {
     for n in &names {
         key.line(n, &[], &[]);
     }
-    key.legend_at(Legend::UpperLeft);
+    key.legend_only();
     g.panel(key);
     g.to_svg()
 }
