@@ -55,8 +55,13 @@ def test_study_has_every_part(case, local):
     for k in ("peak_root_stress_pinion_mpa", "peak_root_stress_gear_mpa",
               "peak_bearing_force_n", "peak_axial_bearing_force_n",
               "peak_bearing_force_pinion_n", "peak_bearing_force_gear_n",
-              "peak_axial_bearing_force_gear_n", "peak_net_axial_bearing_force_gear_n"):
+              "peak_net_axial_bearing_force_gear_n"):
         assert k in keys, k
+    # The pinion floats axially: the gear's axial peak is the all-bearings one by
+    # construction, listed once and said so.
+    assert "peak_axial_bearing_force_gear_n" not in keys
+    assert any("`peak_axial_bearing_force_n` stands for `peak_axial_bearing_force_gear_n`"
+               in n for n in s["notes"])
     # They are each sample's run values as they are (not the quasi-static cos β W_max).
     fb = keys.index("peak_bearing_force_n")
     runs = local.frame.set_index("deviations.sample")["peak_bearing_force_n"]

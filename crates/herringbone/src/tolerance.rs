@@ -50,7 +50,10 @@
 //!   ([`herringbone_dynamics::bearing`]; `peak_bearing_force_n` along the line of
 //!   action and `peak_axial_bearing_force_n` axially, the largest over the bearings,
 //!   and per body `peak_bearing_force_pinion_n`, `peak_bearing_force_gear_n`,
-//!   `peak_axial_bearing_force_gear_n`, `peak_net_axial_bearing_force_gear_n`).
+//!   `peak_axial_bearing_force_gear_n`, `peak_net_axial_bearing_force_gear_n`;
+//!   with the pinion floating axially the gear's are the only axial bearings, so
+//!   `peak_axial_bearing_force_n` is `peak_axial_bearing_force_gear_n` by
+//!   construction and the study lists it once, saying so in its notes).
 //!   Only an outcome without them (the 6-DOF and torsional models) gets the
 //!   **quasi-static estimate**, stated as an assumption in the notes: a half's mesh
 //!   force W acts on each body along the line of action with cos β W and axially
@@ -117,6 +120,19 @@ pub const ROOT_STRESS_KEYS: [&str; 2] =
 /// The peak bearing forces of the 12-DOF run, which [`Derivation`] estimates
 /// quasi-statically for an outcome without them (line of action, axial).
 pub const BEARING_KEYS: [&str; 2] = ["peak_bearing_force_n", "peak_axial_bearing_force_n"];
+
+/// (all-bearings key, a body's key, the other body's key in that direction, why): the
+/// first is the second by construction when the outcome lacks the third
+/// ([`output_keys`] then lists only the first). Only the axial direction: a
+/// 12-DOF run has line-of-action bearings on both bodies (so
+/// `peak_bearing_force_n` is the larger of the pinion's and the gear's, equal to
+/// one of them only as the case makes it), and the gear always has axial ones.
+const SAME_BY_CONSTRUCTION: [(&str, &str, &str, &str); 1] = [(
+    BEARING_KEYS[1],
+    "peak_axial_bearing_force_gear_n",
+    "peak_axial_bearing_force_pinion_n",
+    "the pinion floats axially, so the gear's half-bearings are the only axial ones",
+)];
 
 /// What completes each sample's outcome with a peak root stress and bearing forces
 /// (module docs).
@@ -538,6 +554,37 @@ fn output_keys(ok: &[(u64, &Value)], notes: &mut Vec<String>) -> Vec<String> {
         }
         all
     });
+    // An all-bearings peak is the largest over every body's half-bearings
+    // (`with_bearing_forces` of herringbone_dynamics::simulate); with no channel of
+    // the other body in that direction (the axially floating pinion has no axial
+    // bearing, so no `peak_axial_bearing_force_pinion_n`) it is the one body's peak
+    // by construction: the study lists it once.
+    for (all, body, other, why) in SAME_BY_CONSTRUCTION {
+        if keys.iter().any(|k| k == all)
+            && keys.iter().any(|k| k == body)
+            && first.get(other).is_none()
+        {
+            keys.retain(|k| k != body);
+            notes.push(format!(
+                "`{all}` stands for `{body}` too, listed once: equal by construction ({why}; the outcome has no `{other}`); each sample's own summary keeps both keys"
+            ));
+        }
+    }
+    // Along the line of action both bodies have bearings: the all-bearings peak
+    // equals one body's only as the case makes it, so both stay, with a note when
+    // they coincide in every sample (a reader would take them for a duplicate).
+    for body in ["peak_bearing_force_gear_n", "peak_bearing_force_pinion_n"] {
+        let all = BEARING_KEYS[0];
+        let listed = |k: &str| keys.iter().any(|x| x == k);
+        let same = ok.iter().all(|(_, v)| {
+            v.get(all).and_then(Value::as_f64) == v.get(body).and_then(Value::as_f64)
+        });
+        if listed(all) && listed(body) && same {
+            notes.push(format!(
+                "`{all}` equals `{body}` in every sample: that body's bearings carry the larger line-of-action force in this case (not by construction: both bodies have line-of-action bearings, so both keys are listed)"
+            ));
+        }
+    }
     if !keys.iter().any(|k| k.contains("bearing")) {
         notes.push(
             "this analysis's outcome reports no bearing force: none in the study".to_string(),

@@ -182,3 +182,70 @@ fn a_runs_own_bearing_forces_are_used_and_said_so() {
         s.notes
     );
 }
+
+#[test]
+fn the_axial_peak_is_listed_once_when_the_pinion_floats() {
+    // A 12-DOF outcome of a floating pinion: the gear's half-bearings are the only
+    // axial ones, so `peak_axial_bearing_force_n` is `peak_axial_bearing_force_gear_n`
+    // (with_bearing_forces takes the largest over the axial channels). The study
+    // lists the axial peak once and says which key stands for both; with a pinion
+    // axial bearing the two differ and both are listed. Along the line of action
+    // both bodies have bearings: the all-bearings and the gear's peak stay apart
+    // even in samples where they happen to be equal.
+    let (inputs, _) = study(6);
+    let run = |pinion_axial: bool| {
+        let points: Vec<(u64, Result<Value, String>)> = (0..6)
+            .map(|i| {
+                let w = 20_000.0 + 100.0 * i as f64;
+                let mut v = outcome(1.1 + 0.01 * i as f64, w);
+                let m = v.as_object_mut().unwrap();
+                let (gear, pinion) = (0.4 * w, 0.3 * w);
+                m.insert(BEARING_KEYS[0].into(), json!(0.9 * w));
+                m.insert("peak_bearing_force_gear_n".into(), json!(0.9 * w));
+                m.insert("peak_bearing_force_pinion_n".into(), json!(0.7 * w));
+                m.insert("peak_axial_bearing_force_gear_n".into(), json!(gear));
+                if pinion_axial {
+                    m.insert("peak_axial_bearing_force_pinion_n".into(), json!(pinion));
+                }
+                m.insert(BEARING_KEYS[1].into(), json!(gear));
+                (i, Ok(v))
+            })
+            .collect();
+        tolerance::summarize_study(&inputs, 6, 7, points).unwrap()
+    };
+    let floating = run(false);
+    let keys: Vec<&str> = floating.outputs.iter().map(|o| o.key.as_str()).collect();
+    assert!(keys.contains(&BEARING_KEYS[1]), "{keys:?}");
+    assert!(
+        !keys.contains(&"peak_axial_bearing_force_gear_n"),
+        "{keys:?}"
+    );
+    for k in [
+        BEARING_KEYS[0],
+        "peak_bearing_force_gear_n",
+        "peak_bearing_force_pinion_n",
+    ] {
+        assert!(keys.contains(&k), "{k} missing from {keys:?}");
+    }
+    assert!(
+        floating.notes.iter().any(|n| n
+            .contains("`peak_axial_bearing_force_n` stands for `peak_axial_bearing_force_gear_n`")),
+        "{:?}",
+        floating.notes
+    );
+    let held = run(true);
+    let keys: Vec<&str> = held.outputs.iter().map(|o| o.key.as_str()).collect();
+    for k in [
+        BEARING_KEYS[1],
+        "peak_axial_bearing_force_gear_n",
+        "peak_axial_bearing_force_pinion_n",
+    ] {
+        assert!(keys.contains(&k), "{k} missing from {keys:?}");
+    }
+    assert!(!held.notes.iter().any(|n| n.contains("stands for")));
+    // The line-of-action peak equals the gear's in every sample here: said, not
+    // merged.
+    assert!(floating.notes.iter().any(
+        |n| n.contains("`peak_bearing_force_n` equals `peak_bearing_force_gear_n` in every sample")
+    ));
+}
