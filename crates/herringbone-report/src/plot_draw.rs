@@ -254,7 +254,7 @@ pub fn legend_size(entries: &[(Style, &str, bool)]) -> (f64, f64) {
 const LEGEND_PAD: f64 = 5.0;
 const LEGEND_SAMPLE: f64 = 26.0;
 
-/// Data pixels of a plot area binned into cells of [`CELL`] px, with a
+/// Data pixels of a plot area binned into cells of `CELL` (2) px, with a
 /// summed-area table, so the data under any box is counted in O(1) and a legend
 /// can be tried at every position of a small panel.
 pub struct Occupancy {
