@@ -83,6 +83,7 @@ fn run(cli: Cli) -> Result<Output, Error> {
 }
 
 fn main() -> ExitCode {
+    herringbone_core::heap::keep_freed_memory();
     let cli = Cli::parse();
     let json = common::wants_json(&cli);
     common::set_file_flags(common::file_flags_of(&cli), json);

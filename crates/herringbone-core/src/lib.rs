@@ -10,6 +10,7 @@
 pub mod assumption;
 pub mod doc;
 pub mod error;
+pub mod heap;
 pub mod input;
 pub mod involute;
 pub mod progress;

@@ -5,7 +5,9 @@
 //! 200 rpm, MODE `scalar` (one `simulate` per speed) or `batch` (4 speeds per
 //! `simulate_batch`), the speeds split into THREADS contiguous parts run on as
 //! many threads (default 1), and prints one JSON line: the minimum and median
-//! wall time per repeat and a checksum of the RMS values (equal for both modes).
+//! wall time per repeat, the integration's share and a checksum of the RMS values
+//! (equal for both modes). Like the CLI, it keeps freed memory for reuse
+//! (`herringbone_core::heap`).
 //!
 //! `cargo run --release -p herringbone-dynamics --example batch_sweep -- batch 8 5`
 
@@ -16,6 +18,9 @@ use herringbone_dynamics::{simulate, Upstream};
 const CASE: &str = include_str!("../../../examples/bench_12dof_lumped.toml");
 
 fn main() {
+    // As the CLI does (herringbone_core::heap): the records' pages are reused
+    // from point to point instead of faulted in again.
+    herringbone_core::heap::keep_freed_memory();
     let args: Vec<String> = std::env::args().collect();
     let mode = args.get(1).map(String::as_str).unwrap_or("batch");
     let n: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(8);
