@@ -40,6 +40,21 @@ fn the_legend_keeps_off_a_line_that_crosses_a_corner_between_its_vertices() {
     );
 }
 
+/// No point of any series, traced along its segments in 1-px steps (not only
+/// at the vertices), lies under the legend box.
+fn assert_no_data_under_legend(svg: &str) {
+    let ((bx, by, bw, bh), lines) = legend_and_data(svg);
+    for pts in &lines {
+        for q in crate::plot_draw::trace(pts, 1.0) {
+            let hit = q.0 >= bx && q.0 <= bx + bw && q.1 >= by && q.1 <= by + bh;
+            assert!(
+                !hit,
+                "data at {q:?} under the legend ({bx}, {by}, {bw}, {bh})"
+            );
+        }
+    }
+}
+
 /// The legend box (x, y, w, h) and the vertices of every series polyline outside
 /// it (plotters draws its axes as polylines with `opacity` first).
 /// Left, top, width, height (px).
@@ -92,17 +107,10 @@ fn a_legend_goes_right_of_the_plot_when_no_corner_is_free_and_covers_no_data() {
         p.line(name, &x, &vec![level; x.len()]);
     }
     let svg = p.to_svg().unwrap();
-    let ((bx, by, bw, bh), lines) = legend_and_data(&svg);
+    let ((bx, _, bw, _), lines) = legend_and_data(&svg);
     assert_eq!(lines.len(), 3, "{svg}");
+    assert_no_data_under_legend(&svg);
     for pts in &lines {
-        // Along the segments, not only at the vertices (1-px steps).
-        for q in crate::plot_draw::trace(pts, 1.0) {
-            let hit = q.0 >= bx && q.0 <= bx + bw && q.1 >= by && q.1 <= by + bh;
-            assert!(
-                !hit,
-                "data at {q:?} under the legend ({bx}, {by}, {bw}, {bh})"
-            );
-        }
         // The column lies right of the plot area, whole, inside the image.
         assert!(pts.iter().all(|q| q.0 + 12.0 <= bx), "{pts:?} vs {bx}");
     }
@@ -233,17 +241,9 @@ fn a_panel_too_narrow_for_a_legend_column_puts_its_legend_between_the_curves() {
     let mut g = Grid::new("Mesh force components on the gear", 3);
     g.panel(p);
     let svg = g.to_svg().unwrap();
-    let ((bx, by, bw, bh), lines) = legend_and_data(&svg);
+    let ((bx, _, bw, _), lines) = legend_and_data(&svg);
     assert_eq!(lines.len(), 3, "{svg}");
-    for pts in &lines {
-        for q in crate::plot_draw::trace(pts, 1.0) {
-            let hit = q.0 >= bx && q.0 <= bx + bw && q.1 >= by && q.1 <= by + bh;
-            assert!(
-                !hit,
-                "data at {q:?} under the legend ({bx}, {by}, {bw}, {bh})"
-            );
-        }
-    }
+    assert_no_data_under_legend(&svg);
     // Inside the 450-px panel, not in a column beyond it.
     assert!(bx + bw <= 450.0, "legend off the panel: {bx} + {bw}");
     assert!(crate::textbox::overlaps(&svg).is_empty());
