@@ -115,9 +115,11 @@ pub fn spectrum(x: &[f64], fs: f64) -> Result<Spectrum> {
         .iter()
         .enumerate()
         .map(|(k, c)| {
-            // √(re² + im²) rather than `norm` (libm hypot): a tenth of the
-            // statistics of a simulation, and no bin is near over- or underflow.
-            let a = c.norm_sqr().sqrt() / wsum;
+            // √(re² + im²) rather than `norm` (libm hypot, a tenth of the
+            // statistics of a simulation); `norm` only where the square
+            // overflows (|X| > 1e154).
+            let s = c.norm_sqr();
+            let a = if s.is_finite() { s.sqrt() } else { c.norm() } / wsum;
             // DC and Nyquist appear once; every other bin is folded (×2).
             if k == 0 || (n.is_multiple_of(2) && k == n / 2) {
                 a

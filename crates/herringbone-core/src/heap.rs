@@ -10,8 +10,12 @@
 //! mmap threshold to 32 MiB (the largest glibc takes; larger blocks, e.g. a
 //! housing's FE matrices, still come from and go back to the kernel) and the
 //! trim threshold to 256 MiB keeps the freed records for the next point. The
-//! cost is that a process keeps up to that much freed memory until it exits,
-//! which suits a command-line run; the Python package does not call it (the
+//! cost is that freed memory stays with the process until it exits: up to
+//! 256 MiB at the top of each malloc arena (the main one and one per worker
+//! thread), and freed blocks below a live one as always. That suits a
+//! command-line run (a memory-limited Slurm shard with many workers may prefer
+//! the defaults: `GLIBC_TUNABLES=glibc.malloc.trim_threshold=131072` restores
+//! the trimming); the Python package does not call it (the
 //! interpreter's allocator settings are the user's: `GLIBC_TUNABLES=
 //! glibc.malloc.mmap_threshold=33554432:glibc.malloc.trim_threshold=268435456`
 //! gives the same).

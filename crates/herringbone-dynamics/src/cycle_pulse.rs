@@ -264,8 +264,9 @@ impl CyclePulse {
         }
         let w = self.width[h][c];
         if fr < w {
-            // π / w first, as the ideal pulse does (bit-identical at δ₀).
-            self.peak[h][c] * ((std::f64::consts::PI / w) * fr).sin()
+            // π / w first and the same sine, as the ideal pulse does
+            // (bit-identical at δ₀).
+            self.peak[h][c] * crate::half_sine::half_wave_sin((std::f64::consts::PI / w) * fr)
         } else {
             0.0
         }

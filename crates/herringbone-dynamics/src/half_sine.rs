@@ -80,7 +80,8 @@ mod tests {
     fn within_two_ulp_of_libm_over_the_half_wave() {
         // A dense grid (2·10⁶ points), the reduction's boundaries π/4 and 3π/4
         // and their neighbours, and both ends. 2 ulp: the Taylor truncation is
-        // < 0.1 ulp, and Horner's sums and the reduction round a few times.
+        // < 0.5 ulp (4.6e-17 at |r| = π/4), and Horner's sums and the reduction
+        // round a few times.
         let pi = std::f64::consts::PI;
         let mut xs: Vec<f64> = (0..=2_000_000).map(|i| pi * i as f64 / 2e6).collect();
         for b in [0.25 * pi, 0.75 * pi, 0.5 * pi, pi, 1e-300, 1e-8] {

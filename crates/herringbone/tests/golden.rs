@@ -35,7 +35,13 @@
 //! statistics that measure non-periodicity (`cycle_to_cycle_change`,
 //! `orbit.return_distances`) moved by up to 50 % of their small values. Those are
 //! the numbers' reproducibility under a perturbation at rounding level, recorded
-//! in docs/validation.md ("Reproducibility of the lumped runs").
+//! in docs/validation.md ("Reproducibility of the lumped runs"). Two
+//! consequences: these files pin at 1e-12 keys the old ones did not have
+//! (`bearing_forces`, `orbit`, `largest_spectrum_peaks`, `assumptions`, …, the
+//! later summary), and they hold for the x86-64 AVX2/FMA copy the CI machines run:
+//! on a CPU without FMA the portable copy's last-bit differences would move the
+//! DP54 runs by the same ≤ 5e-4, beyond the 1e-12 above (which covers only the
+//! fixed-step and non-integrating outputs there).
 
 use herringbone::{run, Analysis, Case, Inputs};
 use serde_json::Value;

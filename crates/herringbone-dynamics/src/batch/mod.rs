@@ -235,7 +235,7 @@ fn sized_record(s: &DynamicsSettings, dim: usize) -> Record {
 /// Integrate the lanes together and finish each case as the scalar path does.
 fn run_lanes(lanes: &[Lane]) -> Vec<(usize, Result<SimulateOutcome>)> {
     let n_real = lanes.len();
-    // Unused lanes repeat the first case; their results are dropped.
+    // Unused lanes repeat the last real case; their results are dropped.
     let pick = |l: usize| &lanes[l.min(n_real - 1)];
     let params: Vec<&crate::twelve::Params12> = (0..LANES).map(|l| &pick(l).model.params).collect();
     let m = match Lanes12::new(&params) {
@@ -320,9 +320,9 @@ const BLOCK: usize = 16;
 ///
 /// The excitations of [`BLOCK`] steps (at t, t + h/2 and t + h each) are
 /// computed first, in their own loop: they are functions of time alone, and
-/// the pulse's libm `sin` is a call after which no vector register survives,
-/// so inside the RK4 stages it would spill the whole stage state around every
-/// call.
+/// the table reads (a gather per lane) and the pulse's sine kept inside the RK4
+/// stages spilled the whole stage state (when the sine was libm's, around
+/// every call).
 #[inline(always)]
 fn integrate<const FMA: bool>(
     m: &Lanes12,

@@ -275,3 +275,76 @@ fn bearing_channels_across_lanes_and_per_lane() {
     // The bench's floating pinion (9 channels) in every lane: across the lanes.
     assert!(across_lanes(&mixed[1..2]));
 }
+
+#[test]
+fn pulses_of_every_kind_across_and_per_lane_equal_the_scalar_pulse() {
+    // No pulse and half sines in one batch take the across-lanes sine; a
+    // force table among them takes the per-lane path. Each lane's F_s equals the
+    // scalar `Pulse::at` bit for bit at phases inside, on the edge of and past
+    // every lane's pulse.
+    use crate::excitation::{MeshInPulse, PhaseTable, Pulse};
+    let sine = |peak_n: f64, width_fraction: f64| MeshInPulse::HalfSine {
+        peak_n,
+        width_fraction,
+    };
+    let table = MeshInPulse::Table {
+        force_n: vec![0.0, 900.0, 1500.0, 700.0],
+        width_fraction: 0.3,
+    };
+    let tables: Vec<PhaseTable> = (0..LANES)
+        .map(|_| PhaseTable::new(&[1e9, 1.2e9, 1.1e9], "k").unwrap())
+        .collect();
+    let inv_tm: V = [1.0 / 1.7e-3, 1.0 / 0.9e-3, 1.0 / 2.3e-3, 1.0 / 1.1e-3];
+    for (kinds, across) in [
+        (
+            [
+                MeshInPulse::None,
+                sine(6000.0, 0.1),
+                sine(9000.0, 0.6),
+                MeshInPulse::None,
+            ],
+            true,
+        ),
+        (
+            [
+                table,
+                sine(6000.0, 0.1),
+                MeshInPulse::None,
+                sine(3000.0, 0.05),
+            ],
+            false,
+        ),
+    ] {
+        let pulses: Vec<Pulse> = kinds.iter().map(Pulse::new).collect();
+        let half = excite::HalfLanes::new(&tables, pulses.clone(), None);
+        assert_eq!(pulses.iter().all(|p| p.half_sine().is_some()), across);
+        for k in 0..4000 {
+            let t: V = std::array::from_fn(|l| k as f64 * 0.731e-3 / inv_tm[l]);
+            let got = half.at::<true>(&t, &inv_tm).fs;
+            for l in 0..LANES {
+                let fr = crate::excitation::phase_fraction0(t[l], inv_tm[l]);
+                assert_eq!(
+                    got[l].to_bits(),
+                    pulses[l].at(fr).to_bits(),
+                    "lane {l}, φ {fr}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn a_batch_whose_lanes_all_blow_up_fails_each_as_the_scalar_run_does() {
+    // All four lanes diverge (10 steps per period at low speed, see above): the
+    // batch stops early and each lane gets the scalar path's error.
+    let e = [
+        ("steps_per_period = 200", "steps_per_period = 10"),
+        ("samples_per_period = 100", "samples_per_period = 10"),
+    ];
+    let cases: Vec<_> = [400.0, 500.0, 600.0, 700.0]
+        .iter()
+        .map(|&r| at_speed(r, &e, ""))
+        .collect();
+    let got = check(&cases);
+    assert!(got.iter().all(|r| r.is_err()));
+}
