@@ -116,20 +116,21 @@ fn partial_batch_and_mixed_excitations() {
     check(&cases);
 }
 
+/// The bench case at `rpm` on 10 RK4 steps (and samples) per period.
+fn coarse(rpm: &[f64]) -> Vec<DynamicsSettings> {
+    let e = [
+        ("steps_per_period = 200", "steps_per_period = 10"),
+        ("samples_per_period = 100", "samples_per_period = 10"),
+    ];
+    rpm.iter().map(|&r| at_speed(r, &e, "")).collect()
+}
+
 #[test]
 fn a_lane_that_blows_up_fails_as_the_scalar_run_does() {
     // 10 steps per period: RK4 is stable (ω_max h < 2.78, top mode 3.7 kHz)
     // only at the shorter mesh periods; the slow lanes diverge and must fail
     // with the scalar path's error (same time, state, reason), the others not.
-    let e = [
-        ("steps_per_period = 200", "steps_per_period = 10"),
-        ("samples_per_period = 100", "samples_per_period = 10"),
-    ];
-    let cases: Vec<_> = [500.0, 1000.0, 4000.0, 8000.0]
-        .iter()
-        .map(|&r| at_speed(r, &e, ""))
-        .collect();
-    let got = check(&cases);
+    let got = check(&coarse(&[500.0, 1000.0, 4000.0, 8000.0]));
     assert!(
         got[0].is_err() && got[3].is_ok(),
         "{:?}",
@@ -337,14 +338,6 @@ fn pulses_of_every_kind_across_and_per_lane_equal_the_scalar_pulse() {
 fn a_batch_whose_lanes_all_blow_up_fails_each_as_the_scalar_run_does() {
     // All four lanes diverge (10 steps per period at low speed, see above): the
     // batch stops early and each lane gets the scalar path's error.
-    let e = [
-        ("steps_per_period = 200", "steps_per_period = 10"),
-        ("samples_per_period = 100", "samples_per_period = 10"),
-    ];
-    let cases: Vec<_> = [400.0, 500.0, 600.0, 700.0]
-        .iter()
-        .map(|&r| at_speed(r, &e, ""))
-        .collect();
-    let got = check(&cases);
+    let got = check(&coarse(&[400.0, 500.0, 600.0, 700.0]));
     assert!(got.iter().all(|r| r.is_err()));
 }
