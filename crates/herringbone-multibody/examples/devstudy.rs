@@ -30,17 +30,39 @@ fn keep(dev: &mut PairDeviations, kind: &str, scale: f64, sym: bool) {
     }
 }
 
-fn main() {
+const USAGE: &str = "usage: devstudy CASE KIND SCALE SEED [sym] [stats] [ep] [gap=F] [csv=FILE]";
+
+fn main() -> std::process::ExitCode {
+    match run() {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::ExitCode::from(2)
+        }
+    }
+}
+
+fn run() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
-    let path = &args[1];
-    let kind = args[2].as_str();
-    let scale: f64 = args[3].parse().unwrap();
-    let seed: u64 = args[4].parse().unwrap();
+    if args.len() < 5 {
+        return Err(USAGE.into());
+    }
+    let (path, kind) = (&args[1], args[2].as_str());
+    const KINDS: [&str; 7] = ["all", "pitch", "profile", "form", "helix", "runout", "none"];
+    if !KINDS.contains(&kind) {
+        return Err(format!("KIND = {kind:?}: must be one of {KINDS:?}").into());
+    }
+    let scale: f64 = args[3]
+        .parse()
+        .map_err(|_| format!("SCALE = {:?}: must be a number", args[3]))?;
+    let seed: u64 = args[4]
+        .parse()
+        .map_err(|_| format!("SEED = {:?}: must be a non-negative integer", args[4]))?;
     let sym = args.iter().any(|a| a == "sym");
     let csv = args.iter().find_map(|a| a.strip_prefix("csv="));
     let episodes = args.iter().any(|a| a == "ep");
     let fraction = args.iter().find_map(|a| a.strip_prefix("gap="));
-    let mut text = std::fs::read_to_string(path).unwrap();
+    let mut text = std::fs::read_to_string(path).map_err(|e| format!("CASE = {path:?}: {e}"))?;
     if !text.contains("[deviations]") {
         text.push_str(&format!("\n[deviations]\ngrade = 6\nseed = {seed}\n"));
     }
@@ -50,18 +72,16 @@ fn main() {
             &format!("initial_backlash_fraction = {f}"),
         );
     }
-    let doc = herringbone_core::Doc::parse(&text, path).unwrap();
-    let pair = herringbone_geometry::case::from_doc(&doc).unwrap();
+    let doc = herringbone_core::Doc::parse(&text, path)?;
+    let pair = herringbone_geometry::case::from_doc(&doc)?;
     let cfg = herringbone_multibody::config::MultibodyConfig::from_doc(
         &doc,
         pair.operating.pinion_speed,
         pair.operating.load_torque,
         2.0 * pair.face_width + pair.groove_width,
-    )
-    .unwrap();
-    let mut dev = herringbone_geometry::deviation::case::resolve_doc(&doc, Some(&pair))
-        .unwrap()
-        .unwrap()
+    )?;
+    let mut dev = herringbone_geometry::deviation::case::resolve_doc(&doc, Some(&pair))?
+        .ok_or("the case has no [deviations] after adding grade 6")?
         .deviations;
     keep(&mut dev, kind, scale, sym);
     if args.iter().any(|a| a == "stats") {
@@ -83,7 +103,7 @@ fn main() {
         }
     }
     let use_dev = if kind == "none" { None } else { Some(&dev) };
-    let sim = herringbone_multibody::simulate_with(&pair, &cfg, use_dev, |_, _| {}).unwrap();
+    let sim = herringbone_multibody::simulate_with(&pair, &cfg, use_dev, |_, _| {})?;
     let s = &sim.series;
     let sm = &sim.summary;
     let (ip, _) = s
@@ -167,12 +187,13 @@ fn main() {
         }
     }
     if let Some(f) = csv {
-        let mut w = std::io::BufWriter::new(std::fs::File::create(f).unwrap());
+        let mut w = std::io::BufWriter::new(
+            std::fs::File::create(f).map_err(|e| format!("csv = {f:?}: {e}"))?,
+        );
         writeln!(
             w,
             "t,normal_l,normal_r,drive_gap_um,back_gap_um,te_um,axial"
-        )
-        .unwrap();
+        )?;
         for i in 0..n {
             if s.time[i] > 0.06 {
                 break;
@@ -187,8 +208,8 @@ fn main() {
                 s.back_gap_um[i],
                 s.transmission_error_um[i],
                 s.axial_resultant[i]
-            )
-            .unwrap();
+            )?;
         }
     }
+    Ok(())
 }

@@ -276,7 +276,7 @@ fn texts(svg: &str) -> Vec<(f64, String)> {
 #[test]
 fn a_legend_only_panel_draws_its_title_and_legend_and_no_axes() {
     // The tolerance study's key panel: its series are empty, so axes would be
-    // the placeholder 0–1 range (ticks 0.0 … 1.0, a frame and a mesh).
+    // the empty plot's default 0–1 range (ticks 0.0 … 1.0, a frame and a mesh).
     let k: Vec<f64> = (1..=20).map(|i| i as f64).collect();
     let mut data = LinePlot::new("rms", "samples K", "rms (m/s²)");
     data.line("", &k, &k).line("", &k, &k);
